@@ -18,8 +18,10 @@ option(CAGEDEFORM_EDITOR "Build the interactive editor" ON)
 include(third_party/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra)
-# Nothing reads errno after math calls; without it sqrt/asin vectorise (libmvec).
-add_compile_options(-fno-math-errno)
+# Nothing reads errno after math calls or unmasks floating-point traps: without
+# errno sqrt/asin/log vectorise (libmvec); without traps GCC may evaluate a
+# comparison both ways, which if-conversion of branch-free SIMD loops needs.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 # GCC 12 reports false -Wmaybe-uninitialized positives inside its own AVX-512
 # intrinsics when inlining Eigen's packet code (-march=native on AVX-512 hosts).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -155,6 +155,29 @@ TEST(Green, SimdMatchesTheScalarPseudocode) {
   EXPECT_LT((fast.psi - ref.psi).row(0).cwiseAbs().maxCoeff(), 1e-5);
 }
 
+// Points whose projections onto cage faces fall exactly on edge lines or
+// corners (a grid box cage, points on its grid planes): the SIMD pass flags
+// those triangles and recomputes them the reference way; the result must
+// still be the pseudocode's and reproduce the rest pose.
+TEST(Green, ProjectionsOnEdgeLinesMatchThePseudocode) {
+  const cd::Control cage = cd::make_box_cage(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1), 2);
+  MatrixX3d X(6, 3);
+  X << 0.5, 0.5, 0.5,  // projects onto every face's centre vertex
+      0.5, 0.3, 0.7,   // on the plane x = 0.5 of grid lines
+      0.25, 0.5, 0.5,  // on two grid planes
+      0.3, 0.3, 0.3,   // on a diagonal plane of the triangulation, if any
+      0.5, 0.5, 0.1,   // near the bottom face, on two grid planes
+      0.7, 0.2, 0.5;
+  cd::Progress progress;
+  const cd::GreenCoordinates fast = cd::green_coordinates(X, cage.points, cage.faces, progress);
+  const cd::GreenCoordinates ref = cd::green_coordinates_reference(X, cage.points, cage.faces);
+  EXPECT_EQ(fast.outside, ref.outside);
+  EXPECT_LT((fast.phi - ref.phi).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((fast.psi - ref.psi).cwiseAbs().maxCoeff(), 1e-9);
+  const MatrixX3d P = cd::green_deform(fast, X, cage.points, cage.points, cage.faces);
+  EXPECT_LT((P - X).rowwise().norm().maxCoeff(), 1e-9);
+}
+
 TEST(Green, PointsNearFacesStayFinite) {
   const cd::Control cage = cd::make_box_cage(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1), 2);
   MatrixX3d X(6, 3);

@@ -99,128 +99,153 @@ double gc_tri_int_origin(const V3& v1, const V3& v2) {
   return -kInv4Pi * std::abs(-0.5 * std::sqrt(lambda) * std::log(ratio));
 }
 
-// Coordinates of one point eta, the paper's pseudocode as is (scalar; the
-// reference the SIMD version is tested against): adds into phi (#C) and psi
-// (#T), both zeroed by the caller. Returns the winding number around eta.
+// One triangle of the paper's pseudocode as is, v its corners relative to
+// eta and n its unit outward normal: psi_j and the triangle's three additions
+// to phi at its corners (scalar; the reference the SIMD version is tested
+// against, and its fallback for triangles where an edge is degenerate as seen
+// from eta).
+void reference_triangle(const V3 v[3], const V3& n, double& psi, double add[3]) {
+  const V3 p = v[0].dot(n) * n;
+  double Isum = 0.0;
+  double II[3];
+  V3 N[3];
+  for (int l = 0; l < 3; ++l) {
+    const V3& a = v[l];
+    const V3& b = v[(l + 1) % 3];
+    const double s = ((a - p).cross(b - p)).dot(n) >= 0.0 ? 1.0 : -1.0;
+    Isum += s * gc_tri_int(p, a, b);
+    II[l] = gc_tri_int_origin(b, a);
+    const V3 q = b.cross(a);
+    const double qn = q.norm();
+    N[l] = qn > 0.0 ? V3(q / qn) : V3::Zero();
+  }
+  const double I = -std::abs(Isum);
+  psi = -I;
+  V3 w = n * I;
+  for (int l = 0; l < 3; ++l) w += N[l] * II[l];
+  for (int l = 0; l < 3; ++l) {
+    add[l] = 0.0;
+    if (w.squaredNorm() <= 1e-40) continue;
+    const V3& Nn = N[(l + 1) % 3];
+    const double den2 = Nn.dot(v[l]);
+    if (std::abs(den2) > 1e-300) add[l] = Nn.dot(w) / den2;
+  }
+}
+
+// Coordinates of one point eta by the pseudocode, triangle by triangle: adds
+// into phi (#C) and psi (#T), both zeroed by the caller. Returns the winding
+// number around eta (solid angles, Van Oosterom & Strackee).
 double green_point_reference(const V3& eta, const MatrixX3d& CV, const MatrixX3i& CF,
-                   const std::vector<V3>& normals, double* phi, double* psi) {
+                             const std::vector<V3>& normals, double* phi, double* psi) {
   double solid = 0.0;
   for (int j = 0; j < CF.rows(); ++j) {
     const int id[3] = {CF(j, 0), CF(j, 1), CF(j, 2)};
     const V3 v[3] = {CV.row(id[0]).transpose() - eta, CV.row(id[1]).transpose() - eta,
                      CV.row(id[2]).transpose() - eta};
-    const V3& n = normals[j];
-    // Solid angle (Van Oosterom & Strackee) for the inside test.
     const double l0 = v[0].norm(), l1 = v[1].norm(), l2 = v[2].norm();
     const double det = v[0].dot(v[1].cross(v[2]));
     const double den = l0 * l1 * l2 + v[0].dot(v[1]) * l2 + v[0].dot(v[2]) * l1 +
                        v[1].dot(v[2]) * l0;
     solid += 2.0 * std::atan2(det, den);
-
-    const V3 p = v[0].dot(n) * n;
-    double Isum = 0.0;
-    double II[3];
-    V3 N[3];
-    for (int l = 0; l < 3; ++l) {
-      const V3& a = v[l];
-      const V3& b = v[(l + 1) % 3];
-      const double s = ((a - p).cross(b - p)).dot(n) >= 0.0 ? 1.0 : -1.0;
-      Isum += s * gc_tri_int(p, a, b);
-      II[l] = gc_tri_int_origin(b, a);
-      const V3 q = b.cross(a);
-      const double qn = q.norm();
-      N[l] = qn > 0.0 ? V3(q / qn) : V3::Zero();
-    }
-    const double I = -std::abs(Isum);
-    psi[j] = -I;
-    V3 w = n * I;
-    for (int l = 0; l < 3; ++l) w += N[l] * II[l];
-    if (w.squaredNorm() > 1e-40) {
-      for (int l = 0; l < 3; ++l) {
-        const V3& Nn = N[(l + 1) % 3];
-        const double den2 = Nn.dot(v[l]);
-        if (std::abs(den2) > 1e-300) phi[id[l]] += Nn.dot(w) / den2;
-      }
-    }
+    double add[3];
+    reference_triangle(v, normals[j], psi[j], add);
+    for (int l = 0; l < 3; ++l) phi[id[l]] += add[l];
   }
   return solid * kInv4Pi;
 }
 
 // ---- The same computation vectorised over triangles (structure of arrays,
 // branch-free, libmvec log/atan2), as the per-pair cost is what a bind pays.
+// What makes it cheaper than the pseudocode without changing its value:
+//  * GCTriInt(p, a, b) = -1/(4 pi) |I(theta1) - I(theta2) - sqrt(c) beta| and
+//    the expression inside |.| is never negative, so the signed sum over the
+//    three edges is sum_l s_l (I_l(theta1) - I_l(theta2)) - sqrt(c) sum_l s_l
+//    beta_l, and the signed angles beta_l at p add up to 2 pi when p is in the
+//    triangle and 0 when it is not: no atan2 for beta.
+//  * atan x0 - atan x1 = atan2(x0 - x1, 1 + x0 x1), and the two logs of
+//    I(theta1) - I(theta2) are one log of a ratio; both arguments are brought
+//    to a common denominator, so an edge costs two divisions, not fifteen
+//    (divisions and square roots, not log and atan2, dominated the time).
+//  * cot^2(theta/2) as (h + C h)^2 / (S h)^2 or (S h)^2 / (h - C h)^2 with h
+//    the two side lengths: no normalised sine or cosine needed.
+//  * N_l II_l = (b x a) II_l / |b x a| and II_l carries |b x a|, so w needs
+//    no normalised N_l; phi's terms (N.w) / (N.v) do not depend on |N|.
+// Triangles where an edge is degenerate as seen from eta (p on its line, or
+// a factor out of range) are flagged and recomputed by reference_triangle.
 #define CD_INLINE inline __attribute__((always_inline))
 
-CD_INLINE double cot2_half_v(double S, double C) {
-  const double a = (1.0 + C) / S, b = S / (1.0 - C);
-  return C > 0.0 ? a * a : b * b;
-}
-
-// The two atans of I(theta1) - I(theta2) merge into one atan2 and the two
-// logs into one: atan x0 - atan x1 = atan2(x0 - x1, 1 + x0 x1).
-// One edge (a, b) of a triangle seen from the origin: s_l I_l (signed by the
-// side of p), II_l = GCTriInt(0, b, a) and the unit normal N_l of the plane
-// (0, b, a). la = |a|, lb = |b|, lpa = |p - a|, lpb = |p - b| are shared by
-// the triangle's two edges at each vertex; |b x a| serves N_l and II_l.
+// One edge (a, b) of a triangle whose plane has unit normal n and contains p,
+// the origin's projection (c = |p|^2, sc = |p|); la = |a|, lb = |b|, lpa =
+// |p - a|, lpb = |p - b| and their reciprocals are shared by the triangle's
+// two edges at each corner. Outputs: sX = s_l (I(theta1) - I(theta2)) of
+// GCTriInt(p, a, b) (s_l = +1 when p is left of a -> b seen along n, then
+// side = 1), ok = 1 when that part is well defined, q = b x a and m with
+// N_l II_l = m q for II_l = GCTriInt(0, b, a).
 CD_INLINE void edge_terms(double ax, double ay, double az, double bx, double by, double bz,
-                          double la, double lb, double lpa, double lpb, double px, double py,
-                          double pz, double nx, double ny, double nz, double c, double sc,
-                          double& sI, double& II, double& Nx, double& Ny, double& Nz) {
+                          double la, double lb, double lpa, double lpb, double ilpa,
+                          double ilpb, double px, double py, double pz, double nx, double ny,
+                          double nz, double c, double sc, double& sX, double& side, double& ok,
+                          double& m, double& qx, double& qy, double& qz) {
   const double ex = bx - ax, ey = by - ay, ez = bz - az;
   const double le = std::sqrt(ex * ex + ey * ey + ez * ez);
-  // N_l and II_l.
-  const double qx = by * az - bz * ay, qy = bz * ax - bx * az, qz = bx * ay - by * ax;
+  const double ile = 1.0 / (le > 0.0 ? le : 1.0);
+  // Triangle (0, b, a): its angle at b between a - b and -b has h cos =
+  // -(e.b), h sin = |q|, h = |e| |b|; at a: -(e.a), |q|, |e| |a|.
+  qx = by * az - bz * ay, qy = bz * ax - bx * az, qz = bx * ay - by * ax;
   const double qn = std::sqrt(qx * qx + qy * qy + qz * qz);
-  const double inv = qn > 0.0 ? 1.0 / qn : 0.0;
-  Nx = qx * inv, Ny = qy * inv, Nz = qz * inv;
   {
-    const bool valid = le > 0.0 && la > 0.0 && lb > 0.0 && qn > kSliver * le * (la + lb);
-    const double sle = valid ? le : 1.0, sla = valid ? la : 1.0, slb = valid ? lb : 1.0;
-    const double sq = valid ? qn : 1.0;
-    // Triangle (0, b, a): alpha at b between a - b and -b; the angle at a
-    // between b - a and -a.
-    const double ca = (ex * bx + ey * by + ez * bz) / (sle * slb), sa = sq / (sle * slb);
-    const double cg = -(ex * ax + ey * ay + ez * az) / (sle * sla), sg = sq / (sle * sla);
-    const double ratio = cot2_half_v(sa, -ca) / cot2_half_v(sg, cg);
-    const double r = -0.5 * kInv4Pi * (sq / sle) * std::abs(log(ratio));
-    II = valid && ratio > 0.0 && std::abs(r) < 1e300 ? r : 0.0;
+    // qn > kSliver le (la + lb) implies le, la, lb > 0 (q = b x a).
+    const double valid = qn > kSliver * le * (la + lb) ? 1.0 : 0.0;
+    const double cb = -(ex * bx + ey * by + ez * bz), hb = le * lb;
+    const double ca = -(ex * ax + ey * ay + ez * az), ha = le * la;
+    const double Bb = hb + std::abs(cb), Ba = ha + std::abs(ca);
+    const double nb = cb > 0.0 ? Bb : qn, db = cb > 0.0 ? qn : Bb;
+    const double na = ca > 0.0 ? Ba : qn, da = ca > 0.0 ? qn : Ba;
+    const double u = nb * da, v = db * na;
+    const double ratio = (u * u) / (valid > 0.0 ? v * v : 1.0);
+    const double r = -0.5 * kInv4Pi * ile * std::abs(log(ratio));
+    m = valid > 0.0 ? (ratio > 0.0 ? (std::abs(r) < 1e300 ? r : 0.0) : 0.0) : 0.0;
   }
-  // s_l I_l with I_l = GCTriInt(p, a, b): alpha at a, beta at p.
+  // The part of GCTriInt(p, a, b) without beta; alpha at a, the other angle at b.
   const double dx = px - ax, dy = py - ay, dz = pz - az;  // p - a
   const double gx = px - bx, gy = py - by, gz = pz - bz;  // p - b
   const double cx = ey * dz - ez * dy, cy = ez * dx - ex * dz, cz = ex * dy - ey * dx;
   const double ce = std::sqrt(cx * cx + cy * cy + cz * cz);  // |e x d| = |e x g|
   const double t = cx * nx + cy * ny + cz * nz;  // ((a-p) x (b-p)) . n = (e x d) . n
-  const bool valid = le > 0.0 && lpa > 0.0 && lpb > 0.0 && ce > kSliver * le * (lpa + lpb);
-  const double sle = valid ? le : 1.0, sld = valid ? lpa : 1.0, slg = valid ? lpb : 1.0;
-  const double sce = valid ? ce : 1.0;
-  const double sl = sce / sle, lambda = sl * sl;
-  const double ca = (ex * dx + ey * dy + ez * dz) / (sle * sld), sa = sce / (sle * sld);
-  const double cg = -(ex * gx + ey * gy + ez * gz) / (sle * slg), sg = sce / (sle * slg);
-  const double hx = dy * gz - dz * gy, hy = dz * gx - dx * gz, hz = dx * gy - dy * gx;
-  const double beta = atan2(std::sqrt(hx * hx + hy * hy + hz * hz), dx * gx + dy * gy + dz * gz);
-  double A[2], xk[2];
-  const double S[2] = {sa, sg}, C[2] = {-ca, cg};
-#pragma GCC unroll 2
-  for (int k = 0; k < 2; ++k) {
-    const double s2 = S[k] * S[k], co = C[k];
-    const double R = std::sqrt(lambda * lambda + lambda * c * s2);
-    const double omc = co > 0.0 ? s2 / (1.0 + co) : 1.0 - co;
-    const double second = (c * omc + lambda + R) / (c * (1.0 + co) + lambda + R);
-    A[k] = cot2_half_v(S[k], co) * second;  // the common factor 2 sqrt(lambda) cancels
-    xk[k] = sc * co / std::sqrt(lambda + s2 * c);
-  }
-  const double diff = -0.5 * (2.0 * sc * atan2(xk[0] - xk[1], 1.0 + xk[0] * xk[1]) +
-                              sl * log(A[0] / A[1]));
-  const double r = -kInv4Pi * std::abs(diff - sc * beta);
-  const double I = valid && std::abs(r) < 1e300 ? r : 0.0;
-  sI = t >= 0.0 ? I : -I;
+  const double valid = ce > kSliver * le * (lpa + lpb) ? 1.0 : 0.0;  // le, lpa, lpb > 0 too
+  const double sl = ce * ile, lambda = sl * sl;
+  const double hc0 = -(ex * dx + ey * dy + ez * dz), h0 = le * lpa;  // theta1 = pi - alpha
+  const double hc1 = -(ex * gx + ey * gy + ez * gz), h1 = le * lpb;  // theta2
+  const double C0 = hc0 * ile * ilpa, S0 = ce * ile * ilpa;
+  const double C1 = hc1 * ile * ilpb, S1 = ce * ile * ilpb;
+  const double r0 = std::sqrt(lambda + S0 * S0 * c), r1 = std::sqrt(lambda + S1 * S1 * c);
+  // I(theta) = -1/2 (2 sc atan(sc C / r) + sl log(2 sl cot^2(theta/2) F)),
+  // F = (c (1 - C) + lambda + R) / (c (1 + C) + lambda + R), R = sl r; for
+  // C > 0 numerator and denominator are multiplied by 1 + C, since 1 - C =
+  // S^2 / (1 + C) is the accurate form there.
+  const double l0 = lambda + sl * r0, l1 = lambda + sl * r1;
+  const double f0 = C0 > 0.0 ? c * S0 * S0 + l0 * (1.0 + C0) : c * (1.0 - C0) + l0;
+  const double g0 = (c * (1.0 + C0) + l0) * (C0 > 0.0 ? 1.0 + C0 : 1.0);
+  const double f1 = C1 > 0.0 ? c * S1 * S1 + l1 * (1.0 + C1) : c * (1.0 - C1) + l1;
+  const double g1 = (c * (1.0 + C1) + l1) * (C1 > 0.0 ? 1.0 + C1 : 1.0);
+  const double B0 = h0 + std::abs(hc0), B1 = h1 + std::abs(hc1);
+  const double n0 = hc0 > 0.0 ? B0 : ce, d0 = hc0 > 0.0 ? ce : B0;
+  const double n1 = hc1 > 0.0 ? B1 : ce, d1 = hc1 > 0.0 ? ce : B1;
+  const double u = n0 * d1, v = d0 * n1;
+  const double num = u * u * f0 * g1, den = v * v * g0 * f1;
+  const double ratio = num / (valid > 0.0 ? den : 1.0);
+  const double at = atan2(sc * (C0 * r1 - C1 * r0), r0 * r1 + c * C0 * C1);
+  const double diff = -0.5 * (2.0 * sc * at + sl * log(ratio));
+  ok = valid > 0.0 ? (ratio > 0.0 ? (std::abs(diff) < 1e300 ? 1.0 : 0.0) : 0.0) : 0.0;
+  side = t >= 0.0 ? 1.0 : 0.0;
+  sX = ok > 0.0 ? (t >= 0.0 ? diff : -diff) : 0.0;
 }
 
-CD_INLINE double phi_term(bool wok, double Nx, double Ny, double Nz, double wx, double wy,
+CD_INLINE double phi_term(double wok, double Nx, double Ny, double Nz, double wx, double wy,
                           double wz, double vx, double vy, double vz) {
   const double den = Nx * vx + Ny * vy + Nz * vz;
-  const bool ok = wok && std::abs(den) > 1e-300;
-  return ok ? (Nx * wx + Ny * wy + Nz * wz) / (ok ? den : 1.0) : 0.0;
+  const double d = wok > 0.0 ? den : 0.0;
+  return d != 0.0 ? (Nx * wx + Ny * wy + Nz * wz) / (d != 0.0 ? d : 1.0) : 0.0;
 }
 
 // Cage data in structure-of-arrays form for green_point_simd.
@@ -247,11 +272,11 @@ CageSoA make_soa(const MatrixX3d& CV, const MatrixX3i& CF) {
 
 // Per-thread scratch of green_point_simd.
 struct GreenScratch {
-  std::vector<double> vx, vy, vz, c0, c1, c2;
+  std::vector<double> vx, vy, vz, c0, c1, c2, redo;
   std::vector<double> g;  // 9 * #T: the triangles' corner vectors, gathered (SoA)
   void resize(int nc, int nt) {
     for (auto* v : {&vx, &vy, &vz}) v->resize(nc);
-    for (auto* v : {&c0, &c1, &c2}) v->resize(nt);
+    for (auto* v : {&c0, &c1, &c2, &redo}) v->resize(nt);
     g.resize(9 * static_cast<size_t>(nt));
   }
 };
@@ -273,9 +298,11 @@ double green_point_simd(const V3& eta, const MatrixX3d& CV, const CageSoA& cage,
   const int* i2 = cage.i2.data();
   const double *vx = w.vx.data(), *vy = w.vy.data(), *vz = w.vz.data();
   const double *nxa = cage.nx.data(), *nya = cage.ny.data(), *nza = cage.nz.data();
-  double *c0 = w.c0.data(), *c1 = w.c1.data(), *c2 = w.c2.data();
+  double *c0 = w.c0.data(), *c1 = w.c1.data(), *c2 = w.c2.data(), *redo = w.redo.data();
   // Gather the corners into contiguous arrays first: hardware gathers are
   // slow or disabled on some CPUs, and the main loop is then unit-stride.
+  // (Flags are doubles selected by single comparisons: GCC 12 does not
+  // vectorise a bool chosen by another condition, which && can produce.)
   double* gax = w.g.data();
   double *gay = gax + nt, *gaz = gay + nt, *gbx = gaz + nt, *gby = gbx + nt, *gbz = gby + nt;
   double *gcx = gbz + nt, *gcy = gcx + nt, *gcz = gcy + nt;
@@ -299,23 +326,38 @@ double green_point_simd(const V3& eta, const MatrixX3d& CV, const CageSoA& cage,
     const double lpa = std::sqrt((ax - px) * (ax - px) + (ay - py) * (ay - py) + (az - pz) * (az - pz));
     const double lpb = std::sqrt((bx - px) * (bx - px) + (by - py) * (by - py) + (bz - pz) * (bz - pz));
     const double lpc = std::sqrt((cx - px) * (cx - px) + (cy - py) * (cy - py) + (cz - pz) * (cz - pz));
-    double I0, I1, I2, II0, II1, II2, N0x, N0y, N0z, N1x, N1y, N1z, N2x, N2y, N2z;
-    edge_terms(ax, ay, az, bx, by, bz, la, lb, lpa, lpb, px, py, pz, nx, ny, nz, c, sc, I0, II0,
-               N0x, N0y, N0z);
-    edge_terms(bx, by, bz, cx, cy, cz, lb, lc, lpb, lpc, px, py, pz, nx, ny, nz, c, sc, I1, II1,
-               N1x, N1y, N1z);
-    edge_terms(cx, cy, cz, ax, ay, az, lc, la, lpc, lpa, px, py, pz, nx, ny, nz, c, sc, I2, II2,
-               N2x, N2y, N2z);
-    const double ps = std::abs(I0 + I1 + I2);  // psi_j = -I, I = -|sum s_l I_l|
-    psi[j] = ps;
-    const double wx = -nx * ps + N0x * II0 + N1x * II1 + N2x * II2;
-    const double wy = -ny * ps + N0y * II0 + N1y * II1 + N2y * II2;
-    const double wz = -nz * ps + N0z * II0 + N1z * II1 + N2z * II2;
-    const bool wok = wx * wx + wy * wy + wz * wz > 1e-40;
+    const double ilpa = 1.0 / (lpa > 0.0 ? lpa : 1.0), ilpb = 1.0 / (lpb > 0.0 ? lpb : 1.0);
+    const double ilpc = 1.0 / (lpc > 0.0 ? lpc : 1.0);
+    double X0, X1, X2, s0, s1, s2, k0, k1, k2, m0, m1, m2;
+    double q0x, q0y, q0z, q1x, q1y, q1z, q2x, q2y, q2z;
+    edge_terms(ax, ay, az, bx, by, bz, la, lb, lpa, lpb, ilpa, ilpb, px, py, pz, nx, ny, nz, c,
+               sc, X0, s0, k0, m0, q0x, q0y, q0z);
+    edge_terms(bx, by, bz, cx, cy, cz, lb, lc, lpb, lpc, ilpb, ilpc, px, py, pz, nx, ny, nz, c,
+               sc, X1, s1, k1, m1, q1x, q1y, q1z);
+    edge_terms(cx, cy, cz, ax, ay, az, lc, la, lpc, lpa, ilpc, ilpa, px, py, pz, nx, ny, nz, c,
+               sc, X2, s2, k2, m2, q2x, q2y, q2z);
+    const double winding = 2.0 * M_PI * (s0 * s1 * s2);  // sum_l s_l beta_l
+    const double ps = kInv4Pi * std::abs(X0 + X1 + X2 - sc * winding);  // psi_j = -I
+    const double good = k0 * k1 * k2 > 0.0 ? (ps < 1e300 ? 1.0 : 0.0) : 0.0;
+    redo[j] = 1.0 - good;
+    const double qs = good > 0.0 ? ps : 0.0;
+    psi[j] = qs;
+    const double wx = -nx * qs + m0 * q0x + m1 * q1x + m2 * q2x;
+    const double wy = -ny * qs + m0 * q0y + m1 * q1y + m2 * q2y;
+    const double wz = -nz * qs + m0 * q0z + m1 * q1z + m2 * q2z;
+    const double wok = wx * wx + wy * wy + wz * wz > 1e-40 ? 1.0 : 0.0;
     // phi_{i_l} += (N_{l+1} . w) / (N_{l+1} . v_l)
-    c0[j] = phi_term(wok, N1x, N1y, N1z, wx, wy, wz, ax, ay, az);
-    c1[j] = phi_term(wok, N2x, N2y, N2z, wx, wy, wz, bx, by, bz);
-    c2[j] = phi_term(wok, N0x, N0y, N0z, wx, wy, wz, cx, cy, cz);
+    c0[j] = phi_term(wok, q1x, q1y, q1z, wx, wy, wz, ax, ay, az);
+    c1[j] = phi_term(wok, q2x, q2y, q2z, wx, wy, wz, bx, by, bz);
+    c2[j] = phi_term(wok, q0x, q0y, q0z, wx, wy, wz, cx, cy, cz);
+  }
+  for (int j = 0; j < nt; ++j) {
+    if (redo[j] == 0.0) continue;
+    const V3 v[3] = {V3(vx[i0[j]], vy[i0[j]], vz[i0[j]]), V3(vx[i1[j]], vy[i1[j]], vz[i1[j]]),
+                     V3(vx[i2[j]], vy[i2[j]], vz[i2[j]])};
+    double add[3];
+    reference_triangle(v, V3(nxa[j], nya[j], nza[j]), psi[j], add);
+    c0[j] = add[0], c1[j] = add[1], c2[j] = add[2];
   }
   for (int i = 0; i < nc; ++i) phi[i] = 0.0;
   for (int j = 0; j < nt; ++j) {
