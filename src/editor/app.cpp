@@ -307,6 +307,7 @@ void App::make_lattice(bool keep_pose) {
 
 void App::set_mode(Mode m) {
   if (m == ui_.mode) return;
+  if (m == Mode::VectorField) vf_under_ = ui_.mode;  // the strokes go on top of this mode's deformation
   ui_.mode = m;
   overlay_dirty_ = true;
   if (m == Mode::VectorField) vf_enter();
@@ -406,7 +407,8 @@ void App::update_deformation() {
       const double work = double(scene_.binding->num_vertices) * scene_.binding->num_controls;
       omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
       if (d) d->deform(*scene_.binding, posed, scene_.deformed);
-    } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
+    } else if (ui_.mode == Mode::VectorField) {
+      vf_update_base();  // an undo of a control edit changes the base under the strokes
       scene_.deformed = scene_.vf_positions.cast<float>();
     } else {
       scene_.deformed = scene_.mesh->V.cast<float>();
@@ -571,7 +573,7 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
 void App::push_edit(const MatrixX3d& before, std::string label) {
   auto& c = active();
   if (before.rows() == c.posed.rows() && before == c.posed) return;
-  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label)});
+  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr});
   while (undo_.size() > 1000) undo_.pop_front();
   redo_.clear();
   state_dirty_ = true;
@@ -582,11 +584,11 @@ void App::undo() {
     Edit e = std::move(undo_.back());
     undo_.pop_back();
     if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices()) continue;
-      scene_.vf_positions = e.before;
-      scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+      if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices() || !e.strokes_before) continue;
+      // the snapshot holds while the base is the one it was taken on
+      const bool same_base = e.version == scene_.vf_base_serial;
+      vf_set_strokes(*e.strokes_before, same_base ? &e.before : nullptr);
       redo_.push_back(std::move(e));
-      deform_dirty_ = state_dirty_ = true;
       return;
     }
     auto& c = control(e.which);
@@ -604,11 +606,10 @@ void App::redo() {
     Edit e = std::move(redo_.back());
     redo_.pop_back();
     if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices()) continue;
-      scene_.vf_positions = e.after;
-      scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+      if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
+      const bool same_base = e.version == scene_.vf_base_serial;
+      vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
       undo_.push_back(std::move(e));
-      deform_dirty_ = state_dirty_ = true;
       return;
     }
     auto& c = control(e.which);
@@ -649,9 +650,15 @@ void App::frame_selection(bool all) {
 
 void App::export_obj(const std::string& path) {
   if (!scene_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
-  write_obj(path, *scene_.mesh, scene_.deformed.cast<double>());
+  // what a session replays: the control's deformation, then the strokes
+  MatrixX3d P = scene_.deformed.cast<double>();
+  const bool layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty();
+  if (layered)
+    for (const VfStroke& st : scene_.vf_strokes) apply_stroke(P, st);
+  write_obj(path, *scene_.mesh, P);
   last_save_folder_ = fs::path(path).parent_path().string();
-  notify("Exported " + path);
+  notify("Exported " + path +
+         (layered ? " with the " + std::to_string(scene_.vf_strokes.size()) + " vector-field strokes on top" : ""));
 }
 
 void App::export_weights(const std::string& path) {

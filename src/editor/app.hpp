@@ -61,9 +61,12 @@ enum class Which { Cage = 0, Lattice = 1, Mesh = 2 };  // Mesh: vector-field str
 
 struct Edit {
   Which which;
-  std::uint64_t version;
+  std::uint64_t version;  // Cage/Lattice: the control's version; Mesh: Scene::vf_base_serial
   MatrixX3d before, after;
   std::string label;
+  // Mesh edits: the recorded strokes before and after (replayed when the
+  // base under them changed since, so undo still gives the right positions).
+  std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
 };
 
 struct Scene {
@@ -76,7 +79,19 @@ struct Scene {
   MatrixX3f deformed, normals;  // #V by 3, what is drawn and exported
   double last_bind_seconds = 0.0;
   std::string mesh_name;
-  // Vector-field mode edits the mesh directly (independent of the cage pose).
+  // Vector-field strokes are layered on top of the cage or lattice deformation,
+  // as a session replays them: vf_positions = the strokes applied in order to
+  // vf_base, the deformation by the control under them (or the rest mesh).
+  std::vector<VfStroke> vf_strokes;
+  MatrixX3d vf_base;          // #V by 3; empty until the mode is first used
+  std::uint64_t vf_base_serial = 0;  // bumps whenever vf_base is recomputed
+  struct VfBaseKey {
+    const void* binding = nullptr;  // null: the rest mesh
+    std::uint64_t version = 0;
+    MatrixX3d posed;
+    const void* mesh = nullptr;
+    bool operator==(const VfBaseKey&) const = default;
+  } vf_base_key;
   MatrixX3d vf_positions;     // #V by 3; empty until the mode is first used
   double vf_volume0 = 0.0;    // volume when vector-field editing began
   double vf_volume = 0.0;     // volume now
@@ -91,6 +106,7 @@ struct VfUi {
   enum class Handle { None, Inner, Outer } handle = Handle::None, hovered = Handle::None;
   glm::dvec2 last_mouse{0.0};
   MatrixX3d before;
+  VfStroke stroke;  // the stroke being recorded (start tool, steps so far)
   int steps = 0;
   double last_step_ms = 0.0;
 };
@@ -215,6 +231,9 @@ class App {
   void handle_viewport_input();
   // vector-field mode (vfield.cpp)
   void vf_enter();
+  void vf_update_base();  // recomputes vf_base (and replays the strokes) when the control under them changed
+  MatrixX3d vf_replay(const std::vector<VfStroke>& strokes) const;  // the strokes applied to vf_base
+  void vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positions);
   bool vf_handle_input();  // true when it used the mouse
   void vf_draw_panel();
   void vf_draw_handles();
@@ -246,7 +265,13 @@ class App {
   // editing
   ControlState& active();
   const ControlState& active() const;
-  Which active_which() const { return ui_.mode == Mode::Ffd ? Which::Lattice : Which::Cage; }
+  // the control edited (or, in vector-field mode, the one under the strokes)
+  Which active_which() const {
+    const Mode m = ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode;
+    return m == Mode::Ffd ? Which::Lattice : Which::Cage;
+  }
+  Mode vf_under_ = Mode::Mvc;       // the mode whose deformation the strokes are applied to
+  bool pending_vf_entry_ = false;   // a session opened in vector-field mode: enter it once bound
   ControlState& control(Which w) { return w == Which::Cage ? scene_.cage : scene_.lattice; }
   bool has_editable_control() const;
   glm::dvec3 selection_centre() const;

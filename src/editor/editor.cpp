@@ -324,7 +324,8 @@ void App::frame() {
   // screenshot mode: once the scene is loaded and bound, a few frames for the
   // layout to settle, then save and quit
   if (frames_after_ready_ >= 0) {
-    const bool ready = !loader_.running() && !binder_.running() && (scene_.mesh || ui_.error_pending);
+    const bool ready = !loader_.running() && !binder_.running() && !pending_session_ && !pending_vf_entry_ &&
+                       (scene_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
       if (!scene_.mesh) exit_code_ = 1;
       capture(options_.screenshot_path);

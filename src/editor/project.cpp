@@ -85,6 +85,14 @@ void App::workflow_frame() {
   }
   advance_playback();
   report_mirror_pairs();
+  // a session saved in vector-field mode: its strokes go on the under mode's
+  // deformation, so the mode is entered once that binding is there (or failed)
+  if (pending_vf_entry_ && !pending_session_ && !loader_.running() && !binder_.running()) {
+    pending_vf_entry_ = false;
+    const bool was_dirty = wf_.dirty;
+    set_mode(Mode::VectorField);
+    if (!was_dirty) doc_ = take_snapshot();
+  }
 
   // unsaved changes: anything of the document that differs from last frame
   const DocSnapshot now = take_snapshot();
@@ -237,6 +245,11 @@ void App::workflow_state(json& j) const {
   j["auto_cage"] = {{"running", auto_cage_task_.running()},
                     {"button", {wf_.auto_cage_button[0], wf_.auto_cage_button[1]}}};
   j["control_source"] = has_editable_control() ? active().source : std::string();
+  j["vf"] = {{"strokes", scene_.vf_strokes.size()},
+             {"under", mode_info(vf_under_).method},
+             {"on_deformation", scene_.vf_base_key.binding != nullptr},
+             {"placed", vf_.placed},
+             {"stroking", vf_.stroking}};
 }
 
 void App::workflow_quit() {
@@ -338,9 +351,11 @@ Session App::make_session(const std::string& session_path, bool recovery) {
   if (!scene_.mesh) throw InvalidInput("there is nothing to save yet; open a mesh first.");
   Session s;
   s.mesh_path = scene_.mesh->path;
-  const bool ffd = ui_.mode == Mode::Ffd;
+  // in vector-field mode: the control and method under the strokes
+  const bool ffd = active_which() == Which::Lattice;
   ControlState& c = ffd ? scene_.lattice : scene_.cage;
-  s.method = ui_.mode == Mode::VectorField ? "mvc" : mode_info(ui_.mode).method;
+  s.method = mode_info(ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode).method;
+  s.strokes = scene_.vf_strokes;
   s.bind_options.grid = ui_.grid;
   s.bind_options.basis = ui_.basis == 0 ? "bernstein" : "bspline";
   if (c.valid()) {
@@ -376,6 +391,7 @@ Session App::make_session(const std::string& session_path, bool recovery) {
   s.keyframes = track_;
   s.keyframes.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
   json editor = {{"mode", mode_info(ui_.mode).method},
+                 {"vf_under", mode_info(vf_under_).method},
                  {"auto_bind", ui_.auto_bind},
                  {"lattice_dims", {ui_.lattice_dims[0], ui_.lattice_dims[1], ui_.lattice_dims[2]}},
                  {"lattice_padding", ui_.lattice_padding},
@@ -408,10 +424,6 @@ void App::save_session_action(const std::string& path) {
   last_save_folder_ = fs::path(path).parent_path().string();
   state_dirty_ = true;
   notify("Saved the session " + path);
-  // the vector-field mode edits the mesh without recording its strokes (yet)
-  if (scene_.mesh && scene_.vf_positions.rows() == scene_.mesh->num_vertices() && scene_.vf_positions != scene_.mesh->V)
-    notify("The vector-field edits are not in the session (strokes are not recorded yet); export the OBJ to keep them.",
-           true);
 }
 
 void App::save_session_or_ask() {
@@ -471,7 +483,10 @@ void App::poll_session() {
 
 void App::apply_session(const Session& s) {
   const json editor = s.camera.is_object() && s.camera.contains("editor") ? s.camera["editor"] : json::object();
-  const Mode mode = mode_of_method(editor.value("mode", s.method));
+  // a session with strokes but no editor state (written by hand or a script)
+  // opens in vector-field mode, which shows them
+  const Mode mode = mode_of_method(editor.value("mode", s.strokes.empty() ? s.method : std::string("vfield")));
+  const Mode under = mode_of_method(editor.value("vf_under", s.method));
   ui_.grid = s.bind_options.grid;
   ui_.basis = s.bind_options.basis == "bspline" ? 1 : 0;
   ui_.auto_bind = editor.value("auto_bind", ui_.auto_bind);
@@ -511,9 +526,18 @@ void App::apply_session(const Session& s) {
     camera_.scene_radius = s.camera.value("scene_radius", camera_.scene_radius);
   }
   ui_.prompt_no_cage = false;
-  if (mode != ui_.mode) set_mode(mode);
+  // the strokes apply on top of the under mode's deformation: bind it first,
+  // enter vector-field mode when the binding is there (workflow_frame)
+  scene_.vf_strokes = s.strokes;
+  scene_.vf_base = scene_.vf_positions = MatrixX3d();
+  scene_.vf_base_key = {};
+  const Mode first = mode == Mode::VectorField ? (under == Mode::VectorField ? Mode::Mvc : under) : mode;
+  if (ui_.mode == Mode::VectorField) ui_.mode = first;  // leave it without recording an under mode
+  if (first != ui_.mode) set_mode(first);
+  vf_under_ = first == Mode::VectorField ? Mode::Mvc : (mode == Mode::VectorField ? first : under);
+  pending_vf_entry_ = mode == Mode::VectorField;
   control_positions_dirty_ = control_topology_dirty_ = control_colors_dirty_ = deform_dirty_ = true;
-  if (ui_.auto_bind) request_bind();
+  if (ui_.auto_bind || pending_vf_entry_) request_bind();
 
   wf_.session_path = pending_session_path_;
   autosaver_.emplace(wf_.session_path, autosave_interval());

@@ -190,8 +190,9 @@ void App::export_sequence(const std::string& pattern) {
   KeyframeTrack track = track_;
   track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
   const int first = wf_.first_frame, last = wf_.last_frame;
+  const std::vector<VfStroke> strokes = scene_.vf_strokes;  // on top of every frame, as the session replays
   sequence_task_.start([=](Progress& p) {
-    return export_frame_sequence(*mesh, *d, *binding, *rest, track, first, last, pattern, p);
+    return export_frame_sequence(*mesh, *d, *binding, *rest, track, first, last, pattern, p, &strokes);
   });
   last_save_folder_ = fs::path(pattern).parent_path().string();
 }

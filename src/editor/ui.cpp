@@ -179,6 +179,14 @@ void App::draw_side_panel() {
     ImGui::TextWrapped(ui_.mode == Mode::Mvc ? "Closed-form weights; smooth, may be negative in concave parts."
                                              : "Vertex and face-normal weights; near-conformal, keeps details.");
   }
+  if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty()) {
+    const int n = int(scene_.vf_strokes.size());
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation: shown in Vector field mode (5), "
+                       "included when exporting and in the session.",
+                       n, n == 1 ? " applies" : "s apply");
+    ImGui::PopStyleColor();
+  }
   if (ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField) {
     if (ImGui::Button("Box cage")) act("Box cage", [&] { make_box_cage_action(); });
     ImGui::SameLine();

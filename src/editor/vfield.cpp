@@ -1,6 +1,10 @@
 // Vector-field mode (von Funck et al. 2006, core/methods/vector_field.hpp):
 // place the tool on the surface with a click (ray-mesh hit), drag to move it;
 // the mesh flows along a divergence-free field every frame while dragging.
+// Each drag is recorded as a VfStroke; the strokes apply, in order, on top of
+// the deformation by the control of the mode the user came from (the session's
+// replay: deform(posed), then the strokes), so a saved session and the
+// command line reproduce what the editor shows and exports.
 // Two translucent spheres show the rigid inner region and the support; their
 // radii change by dragging their outlines, with Shift+wheel (outer) and
 // Alt+wheel (inner), or in the panel. The panel reads out the volume drift.
@@ -24,14 +28,71 @@ glm::dvec3 to_glm(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 void App::vf_enter() {
   if (!scene_.mesh) return;
   if (scene_.vf_positions.rows() != scene_.mesh->num_vertices()) {
-    scene_.vf_positions = scene_.mesh->V;
-    scene_.vf_volume0 = scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
     const double diag = bounding_box(scene_.mesh->V).diagonal();
     vf_.tool.r_inner = 0.06 * diag;
     vf_.tool.r_outer = 0.16 * diag;
     vf_.placed = false;
   }
+  vf_update_base();
   deform_dirty_ = overlay_dirty_ = true;
+}
+
+MatrixX3d App::vf_replay(const std::vector<VfStroke>& strokes) const {
+  MatrixX3d P = scene_.vf_base;
+  for (const VfStroke& st : strokes) apply_stroke(P, st);
+  return P;
+}
+
+void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positions) {
+  scene_.vf_strokes = std::move(strokes);
+  scene_.vf_positions = positions ? *positions : vf_replay(scene_.vf_strokes);
+  scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+  deform_dirty_ = state_dirty_ = true;
+}
+
+// The base is what the session's replay starts from: the under control's
+// posed points through its binding (float, as update_deformation computes
+// it), else the rest mesh. Recomputed (and the strokes replayed on it) only
+// when the binding, the control or its pose changed since.
+void App::vf_update_base() {
+  if (!scene_.mesh) return;
+  const ControlState& c = active();
+  Scene::VfBaseKey key;
+  key.mesh = scene_.mesh.get();
+  const bool bound = scene_.binding && c.valid() && scene_.binding_which == active_which() &&
+                     scene_.binding_version == c.version && scene_.binding->num_controls == c.size() &&
+                     scene_.binding->num_vertices == scene_.mesh->num_vertices();
+  if (bound) {
+    key.binding = scene_.binding.get();
+    key.version = c.version;
+    key.posed = c.posed;
+  }
+  if (key == scene_.vf_base_key && scene_.vf_base.rows() == scene_.mesh->num_vertices()) return;
+  const double t0 = glfwGetTime();
+  if (bound) {
+    Control posed;
+    posed.points = c.posed;
+    posed.faces = c.rest->faces;
+    posed.lattice = c.rest->lattice;
+    const Deformer* d = find_deformer(scene_.binding->method);
+    MatrixX3f P;
+    if (d) d->deform(*scene_.binding, posed, P);
+    scene_.vf_base = d ? MatrixX3d(P.cast<double>()) : scene_.mesh->V;
+  } else {
+    scene_.vf_base = scene_.mesh->V;
+    if (c.valid() && c.posed != c.rest->points)
+      notify("The control is posed but not bound, so the vector-field tool works on the undeformed mesh; "
+             "bind it first (B in its mode) to edit on top of the pose.",
+             true);
+  }
+  scene_.vf_base_key = std::move(key);
+  ++scene_.vf_base_serial;
+  scene_.vf_volume0 = mesh_volume(scene_.vf_base, scene_.mesh->F);
+  vf_set_strokes(std::move(scene_.vf_strokes), nullptr);
+  if (!scene_.vf_strokes.empty())
+    notify("Applied " + std::to_string(scene_.vf_strokes.size()) + " vector-field stroke" +
+           (scene_.vf_strokes.size() == 1 ? "" : "s") + " on top of the current deformation (" +
+           std::to_string(int(std::lround((glfwGetTime() - t0) * 1000))) + " ms).");
 }
 
 bool App::pick_mesh(glm::dvec2 m, glm::dvec3& hit) const {
@@ -76,9 +137,16 @@ bool App::vf_handle_input() {
   if (vf_.stroking) {
     if (!io.MouseDown[0]) {
       vf_.stroking = false;
-      undo_.push_back({Which::Mesh, 0, std::move(vf_.before), scene_.vf_positions, "Vector-field stroke"});
-      while (undo_.size() > 200) undo_.pop_front();
-      redo_.clear();
+      if (!vf_.stroke.steps.empty()) {
+        auto before = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
+        scene_.vf_strokes.push_back(std::move(vf_.stroke));
+        auto after = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
+        undo_.push_back({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
+                         "Vector-field stroke", std::move(before), std::move(after)});
+        while (undo_.size() > 200) undo_.pop_front();
+        redo_.clear();
+      }
+      vf_.stroke = VfStroke{};
       vf_.before = MatrixX3d();
       state_dirty_ = true;
       return true;
@@ -93,10 +161,10 @@ bool App::vf_handle_input() {
         step = VfStep::translate(to_eigen(p - c));
       }
     } else {
+      // (the axis, towards the viewer, was set when the stroke began)
       const glm::dvec2 a = vf_.last_mouse - glm::dvec2(cs), b = m - glm::dvec2(cs);
       if (glm::length(a) > 3 && glm::length(b) > 3) {
         const double dphi = std::remainder(std::atan2(b.y, b.x) - std::atan2(a.y, a.x), 2 * M_PI);
-        tool.axis = to_eigen(-camera_.forward());
         step = VfStep::rotate(-dphi);
       }
     }
@@ -105,6 +173,7 @@ bool App::vf_handle_input() {
       act("Vector field", [&] {
         const double t0 = glfwGetTime();
         const VfStepResult res = apply_stroke_step(scene_.vf_positions, tool, step);
+        vf_.stroke.steps.push_back(step);
         vf_.last_step_ms = (glfwGetTime() - t0) * 1000.0;
         ++vf_.steps;
         if (res.moved > 0) {
@@ -160,8 +229,11 @@ bool App::vf_handle_input() {
       camera_.project(hit, vp, cs);
     }
     act("Vector field", [&] {
+      if (tool.kind != VfToolKind::Translate) tool.axis = to_eigen(-camera_.forward());
       validate_vf_tool(tool);
+      vf_update_base();  // normally a no-op: the control cannot change in this mode
       vf_.stroking = true;
+      vf_.stroke = VfStroke{tool, {}};
       vf_.before = scene_.vf_positions;
       vf_.last_mouse = m;
       scene_.stroke_volume0 = scene_.vf_volume;
@@ -247,13 +319,22 @@ void App::vf_draw_panel() {
     ImGui::Text("Drift %+.4f %%   last stroke %+.4f %%", drift, scene_.stroke_volume0 != 0 ? stroke : 0.0);
     ImGui::Text("Step %.1f ms, %d steps", vf_.last_step_ms, vf_.steps);
   }
-  if (ImGui::Button("Reset the mesh") && scene_.mesh) {
-    undo_.push_back({Which::Mesh, 0, scene_.vf_positions, scene_.mesh->V, "Reset mesh"});
+  const int n = int(scene_.vf_strokes.size());
+  if (scene_.vf_base_key.binding)
+    ImGui::TextWrapped("%d stroke%s on top of the %s deformation", n, n == 1 ? "" : "s", mode_info(vf_under_).label);
+  else
+    ImGui::TextWrapped("%d stroke%s on the undeformed mesh", n, n == 1 ? "" : "s");
+  ImGui::BeginDisabled(n == 0);
+  if (ImGui::Button("Remove the strokes") && scene_.mesh) {
+    undo_.push_back({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
+                     std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes),
+                     std::make_shared<const std::vector<VfStroke>>()});
     redo_.clear();
-    scene_.vf_positions = scene_.mesh->V;
-    scene_.vf_volume = scene_.vf_volume0;
-    deform_dirty_ = true;
+    vf_set_strokes({}, &scene_.vf_base);
   }
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Back to the deformation the strokes started from (Ctrl+Z brings them back).");
 }
 
 }  // namespace cd::editor

@@ -25,7 +25,8 @@ foreach(name Screenshot EndToEnd Responsiveness BadFile)
             $<TARGET_FILE:editor_tests> --gtest_filter=Editor.${name})
   set_tests_properties(editor.${name} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()
-foreach(name SaveReplayOpen Recovery BadSession SoftSelection Keyframes AutoCage QuitKeepsWork AskBeforeReplacing)
+foreach(name SaveReplayOpen Recovery BadSession SoftSelection Keyframes AutoCage QuitKeepsWork AskBeforeReplacing
+             VectorFieldStrokesInSession)
   add_test(NAME editor.project.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Project.${name})

@@ -65,6 +65,36 @@ double max_diff(const cd::MatrixX3d& a, const cd::MatrixX3d& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
+// Ctrl+E, Return (the browser's proposed dir/default_mesh_deformed.obj): the
+// exported vertices, or none when the file did not appear.
+cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
+  const fs::path out = dir / "default_mesh_deformed.obj";
+  fs::remove(out);
+  xdo("key ctrl+e");
+  ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
+  std::this_thread::sleep_for(200ms);
+  xdo("key Return");
+  for (int k = 0; k < 100 && !fs::exists(out); ++k) std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(fs::exists(out));
+  if (!fs::exists(out)) return {};
+  std::this_thread::sleep_for(300ms);
+  return cd::read_mesh(out.string()).V;
+}
+
+// `cagedeform session dir/default_mesh.json -o dir/replay.obj`: its vertices.
+cd::MatrixX3d replay(const fs::path& dir) {
+  const std::string cmd = std::string(CAGEDEFORM_BIN) + " session " + (dir / "default_mesh.json").string() + " -o " +
+                          (dir / "replay.obj").string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return cd::read_mesh((dir / "replay.obj").string()).V;
+}
+
+// The editor's deformed vertices from a state snapshot (#V by 3).
+cd::MatrixX3d from_state(const json& s) {
+  const auto d = vec(s["deformed"]);
+  return Eigen::Map<const cd::MatrixX3d>(d.data(), Eigen::Index(d.size() / 3), 3);
+}
+
 }  // namespace
 
 // Ctrl+S after a drag saves a session whose headless replay gives the mesh
@@ -100,14 +130,8 @@ TEST(Project, SaveReplayOpen) {
     EXPECT_EQ(std::system((std::string(XDOTOOL) + " search --name '^default_mesh.json - cagedeform$' > /dev/null").c_str()), 0)
         << "the title names the session without *";
 
-    xdo("key ctrl+e");
-    ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
-    std::this_thread::sleep_for(200ms);
-    xdo("key Return");
-    for (int k = 0; k < 100 && !fs::exists(dir / "default_mesh_deformed.obj"); ++k) std::this_thread::sleep_for(100ms);
-    ASSERT_TRUE(fs::exists(dir / "default_mesh_deformed.obj"));
-    std::this_thread::sleep_for(300ms);
-    exported_V = cd::read_mesh((dir / "default_mesh_deformed.obj").string()).V;
+    exported_V = export_through_browser(ed, dir);
+    ASSERT_GT(exported_V.rows(), 0);
   }
   // the command line replays the session to the same vertices
   const std::string cmd = std::string(CAGEDEFORM_BIN) + " session " + (dir / "default_mesh.json").string() + " -o " +
@@ -357,4 +381,132 @@ TEST(Project, AskBeforeReplacing) {
   EXPECT_EQ(s2["mesh_path"], s0["mesh_path"]);
   EXPECT_EQ(vec(s2["control"]["points"]), edited) << "the edit is kept";
   EXPECT_TRUE(s2["session"]["dirty"].get<bool>());
+}
+
+// Vector-field strokes go on top of the cage's deformation and into the
+// session: pose the cage, press 5, drag on the surface; the headless replay of
+// the saved session gives the exported vertices; undo/redo step the stroke;
+// the session reopens in vector-field mode with the stroke applied.
+TEST(Project, VectorFieldStrokesInSession) {
+  const fs::path dir = make_workdir("vfield");
+  cd::MatrixX3d exported_V;
+  std::vector<double> cage_only;
+  {
+    Editor ed(dir, {});
+    json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
+    std::this_thread::sleep_for(300ms);
+    s0 = ed.state();
+    const int i = isolated_point(s0);
+    ASSERT_GE(i, 0);
+    select_and_drag_x(ed, s0, i, 80, 1);
+    std::this_thread::sleep_for(300ms);
+    cage_only = vec(ed.state()["deformed"]);
+    EXPECT_GT(max_diff(Eigen::Map<const cd::MatrixX3d>(cage_only.data(), cage_only.size() / 3, 3),
+                       Eigen::Map<const cd::MatrixX3d>(vec(s0["deformed"]).data(), cage_only.size() / 3, 3)),
+              1e-3)
+        << "the cage drag deforms the mesh";
+
+    xdo("key 5");
+    const json s1 = ed.wait_for(
+        [](const json& s) { return s["mode"] == "vfield" && s["vf"]["on_deformation"].get<bool>(); }, 10s,
+        "vector-field mode on the cage's deformation");
+    EXPECT_EQ(vec(s1["deformed"]), cage_only) << "the mode starts from what the cage mode showed";
+
+    // click the front-facing triangle nearest the middle of the mesh on screen, drag
+    const auto M = vec(s1["view_projection"]);
+    const auto vp = vec(s1["viewport"]);
+    const cd::Mesh mesh = cd::read_mesh(s1["mesh_path"].get<std::string>());
+    auto project = [&](const Eigen::Vector3d& p) {
+      double c[4];
+      for (int r = 0; r < 4; ++r) c[r] = M[r] * p.x() + M[4 + r] * p.y() + M[8 + r] * p.z() + M[12 + r];
+      return Eigen::Vector2d(vp[0] + (c[0] / c[3] * 0.5 + 0.5) * vp[2], vp[1] + (0.5 - c[1] / c[3] * 0.5) * vp[3]);
+    };
+    auto point = [&](int v) { return Eigen::Vector3d(cage_only[3 * v], cage_only[3 * v + 1], cage_only[3 * v + 2]); };
+    Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+    for (int v = 0; v < mesh.num_vertices(); ++v) mid += project(point(v)) / mesh.num_vertices();
+    Eigen::Vector2d best(0, 0);
+    double best_d = 1e30;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::Vector2d q[3];
+      for (int k = 0; k < 3; ++k) q[k] = project(point(mesh.F(f, k)));
+      const double area = (q[1] - q[0]).x() * (q[2] - q[0]).y() - (q[1] - q[0]).y() * (q[2] - q[0]).x();
+      const Eigen::Vector2d c = (q[0] + q[1] + q[2]) / 3.0;
+      if (area < -2.0 && (c - mid).norm() < best_d) best_d = (c - mid).norm(), best = c;
+    }
+    ASSERT_LT(best_d, 1e29);
+    auto [x0, y0] = ed.screen(s1, best.x(), best.y());
+    drag(x0, y0, x0 + 50, y0 - 25);
+    const json s2 = ed.wait_for(
+        [](const json& s) { return s["vf"]["strokes"] == 1 && s.value("undo_steps", 0) == 2 && !s["vf"]["stroking"].get<bool>(); },
+        10s, "the stroke recorded");
+    const auto stroked = vec(s2["deformed"]);
+    double most = 0;
+    int still = 0;
+    for (size_t k = 0; k < stroked.size(); k += 3) {
+      const double d = std::hypot(stroked[k] - cage_only[k], stroked[k + 1] - cage_only[k + 1], stroked[k + 2] - cage_only[k + 2]);
+      most = std::max(most, d);
+      still += d == 0.0;
+    }
+    EXPECT_GT(most, 1e-3) << "the stroke moves the surface";
+    EXPECT_GT(still, int(stroked.size() / 3 / 4)) << "points beyond the tool's support stay on the cage's deformation";
+
+    xdo("key ctrl+s");  // untitled: the browser proposes default_mesh.json
+    ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
+    std::this_thread::sleep_for(200ms);
+    xdo("key Return");
+    ed.wait_for([](const json& s) { return !s["session"]["path"].get<std::string>().empty(); }, 10s, "the session saved");
+    exported_V = export_through_browser(ed, dir);
+    ASSERT_GT(exported_V.rows(), 0);
+
+    xdo("key ctrl+z");
+    const json s3 = ed.wait_for([](const json& s) { return s["vf"]["strokes"] == 0; }, 10s, "the stroke undone");
+    EXPECT_EQ(vec(s3["deformed"]), cage_only);
+    xdo("key ctrl+shift+z");
+    const json s4 = ed.wait_for([](const json& s) { return s["vf"]["strokes"] == 1; }, 10s, "the stroke redone");
+    EXPECT_EQ(vec(s4["deformed"]), stroked);
+
+    const json saved = json::parse(slurp((dir / "default_mesh.json").string()));
+    EXPECT_EQ(saved["vector_field"]["strokes"].size(), 1u);
+    EXPECT_EQ(saved["method"]["name"], "mvc");
+    EXPECT_LT(max_diff(replay(dir), exported_V), 1e-5);
+
+    // back to MVC, pose another cage point, back to 5: the stroke is applied
+    // again on the new pose, as the session (saved again with Ctrl+S) replays it
+    xdo("key 2");
+    const json s5 = ed.wait_for([](const json& s) { return s["mode"] == "mvc" && is_bound(s); }, 10s, "MVC mode");
+    const auto scr = vec(s5["control"]["screen"]);
+    int j = -1;
+    double far = 0;
+    for (int k = 0; k < int(scr.size() / 3); ++k) {
+      const double d = std::hypot(scr[3 * k] - scr[3 * i], scr[3 * k + 1] - scr[3 * i + 1]);
+      const bool inside = scr[3 * k] > vp[0] + 40 && scr[3 * k] < vp[0] + vp[2] - 40 && scr[3 * k + 1] > vp[1] + 40 &&
+                          scr[3 * k + 1] < vp[1] + vp[3] - 40;
+      if (inside && d > far) far = d, j = k;
+    }
+    ASSERT_GE(j, 0);
+    select_and_drag_x(ed, s5, j, -60, 3);
+    xdo("key 5");
+    const json s6 = ed.wait_for(
+        [](const json& s) { return s["mode"] == "vfield" && s["vf"]["on_deformation"].get<bool>(); }, 10s,
+        "vector-field mode again");
+    EXPECT_GT(max_diff(Eigen::Map<const cd::MatrixX3d>(vec(s6["deformed"]).data(), stroked.size() / 3, 3),
+                       Eigen::Map<const cd::MatrixX3d>(stroked.data(), stroked.size() / 3, 3)),
+              1e-3)
+        << "the new pose shows under the stroke";
+    xdo("key ctrl+s");
+    ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved again");
+    std::this_thread::sleep_for(300ms);
+    exported_V = from_state(ed.state());
+    EXPECT_LT(max_diff(replay(dir), exported_V), 1e-5);
+  }
+
+  // opening the session: the cage binds, then vector-field mode shows the stroke
+  Editor ed(dir, {"default_mesh.json"});
+  const json s7 = ed.wait_for(
+      [](const json& s) {
+        return s["mode"] == "vfield" && s["vf"]["strokes"] == 1 && s["vf"]["on_deformation"].get<bool>();
+      },
+      60s, "the session reopened in vector-field mode");
+  EXPECT_LT(max_diff(from_state(s7), exported_V), 1e-5);
+  EXPECT_FALSE(s7["session"]["dirty"].get<bool>());
 }
