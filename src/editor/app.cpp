@@ -573,7 +573,7 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
 void App::push_edit(const MatrixX3d& before, std::string label) {
   auto& c = active();
   if (before.rows() == c.posed.rows() && before == c.posed) return;
-  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr});
+  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
   while (undo_.size() > 1000) undo_.pop_front();
   redo_.clear();
   state_dirty_ = true;
@@ -583,6 +583,14 @@ void App::undo() {
   while (!undo_.empty()) {
     Edit e = std::move(undo_.back());
     undo_.pop_back();
+    if (e.which == Which::Keys) {
+      track_ = *e.track_before;
+      ++track_edits_;
+      notify("Undid " + e.label + ".");
+      redo_.push_back(std::move(e));
+      state_dirty_ = true;
+      return;
+    }
     if (e.which == Which::Mesh) {
       if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices() || !e.strokes_before) continue;
       // the snapshot holds while the base is the one it was taken on
@@ -605,6 +613,14 @@ void App::redo() {
   while (!redo_.empty()) {
     Edit e = std::move(redo_.back());
     redo_.pop_back();
+    if (e.which == Which::Keys) {
+      track_ = *e.track_after;
+      ++track_edits_;
+      notify("Redid " + e.label + ".");
+      undo_.push_back(std::move(e));
+      state_dirty_ = true;
+      return;
+    }
     if (e.which == Which::Mesh) {
       if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
       const bool same_base = e.version == scene_.vf_base_serial;

@@ -57,7 +57,7 @@ struct ControlState {
   int num_selected() const;
 };
 
-enum class Which { Cage = 0, Lattice = 1, Mesh = 2 };  // Mesh: vector-field strokes
+enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3 };  // Mesh: vector-field strokes; Keys: the timeline
 
 struct Edit {
   Which which;
@@ -67,6 +67,8 @@ struct Edit {
   // Mesh edits: the recorded strokes before and after (replayed when the
   // base under them changed since, so undo still gives the right positions).
   std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
+  // Keys edits: the keyframe track before and after.
+  std::shared_ptr<const KeyframeTrack> track_before, track_after;
 };
 
 struct Scene {
@@ -377,6 +379,7 @@ class App {
   void draw_timeline();
   void set_frame(double frame);
   void set_key_action();
+  void push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::string label);
   void delete_key_action();
   void toggle_playback();
   void advance_playback();

@@ -134,22 +134,38 @@ void App::set_frame(double f) {
   (ui_.mode == Mode::Ffd ? doc_.lattice_posed : doc_.cage_posed) = c.posed;
 }
 
-void App::set_key_action() {
-  if (!has_editable_control()) throw InvalidInput("keys pose a cage or a lattice; open or make one first.");
-  track_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
-  track_.set_key(wf_.frame, active().posed);
+// Keeps a changed track on the undo history (Ctrl+Z brings the old keys back;
+// the pose on screen stays as it is).
+void App::push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::string label) {
+  Edit e;
+  e.which = Which::Keys;
+  e.version = 0;
+  e.label = std::move(label);
+  e.track_before = std::move(before);
+  e.track_after = std::make_shared<const KeyframeTrack>(track_);
+  undo_.push_back(std::move(e));
+  while (undo_.size() > 1000) undo_.pop_front();
+  redo_.clear();
   ++track_edits_;
   state_dirty_ = true;
+}
+
+void App::set_key_action() {
+  if (!has_editable_control()) throw InvalidInput("keys pose a cage or a lattice; open or make one first.");
+  auto before = std::make_shared<const KeyframeTrack>(track_);
+  track_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
+  track_.set_key(wf_.frame, active().posed);
+  push_track_edit(std::move(before), "the key at frame " + std::to_string(wf_.frame));
   notify("Key set at frame " + std::to_string(wf_.frame) + ".");
 }
 
 void App::delete_key_action() {
+  auto before = std::make_shared<const KeyframeTrack>(track_);
   if (!track_.remove_key(wf_.frame)) {
     notify("There is no key at frame " + std::to_string(wf_.frame) + ".");
     return;
   }
-  ++track_edits_;
-  state_dirty_ = true;
+  push_track_edit(std::move(before), "the deletion of the key at frame " + std::to_string(wf_.frame));
   notify("Key at frame " + std::to_string(wf_.frame) + " deleted.");
 }
 

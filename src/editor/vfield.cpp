@@ -142,7 +142,7 @@ bool App::vf_handle_input() {
         scene_.vf_strokes.push_back(std::move(vf_.stroke));
         auto after = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
         undo_.push_back({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
-                         "Vector-field stroke", std::move(before), std::move(after)});
+                         "Vector-field stroke", std::move(before), std::move(after), nullptr, nullptr});
         while (undo_.size() > 200) undo_.pop_front();
         redo_.clear();
       }
@@ -328,7 +328,7 @@ void App::vf_draw_panel() {
   if (ImGui::Button("Remove the strokes") && scene_.mesh) {
     undo_.push_back({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
                      std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes),
-                     std::make_shared<const std::vector<VfStroke>>()});
+                     std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
     redo_.clear();
     vf_set_strokes({}, &scene_.vf_base);
   }

@@ -300,7 +300,7 @@ TEST(Project, Keyframes) {
   ed.wait_for([](const json& s) { return s["timeline"]["keys"] == json::array({1}); }, 10s, "a key at frame 1");
   for (int k = 0; k < 10; ++k) xdo("key Right");
   ed.wait_for([](const json& s) { return s["timeline"]["frame"] == 11; }, 10s, "frame 11");
-  const json s2 = select_and_drag_x(ed, ed.state(), i, 80, 1);
+  const json s2 = select_and_drag_x(ed, ed.state(), i, 80, 2);  // the key is on the history too
   const auto moved = vec(s2["control"]["points"]);
   xdo("key k");
   ed.wait_for([](const json& s) { return s["timeline"]["keys"] == json::array({1, 11}); }, 10s, "keys at 1 and 11");
@@ -330,6 +330,13 @@ TEST(Project, Keyframes) {
   for (int v = 0; v < V6.rows(); ++v)
     for (int k = 0; k < 3; ++k) err = std::max(err, std::abs(V6(v, k) - def[3 * v + k]));
   EXPECT_LT(err, 1e-5);
+
+  // keys are undoable: Ctrl+Z takes the key at 11 back, Ctrl+Shift+Z sets it again
+  move_to(cx, cy);  // the viewport has the keyboard
+  xdo("key ctrl+z");
+  ed.wait_for([](const json& s) { return s["timeline"]["keys"] == json::array({1}); }, 10s, "the key at 11 undone");
+  xdo("key ctrl+shift+z");
+  ed.wait_for([](const json& s) { return s["timeline"]["keys"] == json::array({1, 11}); }, 10s, "the key redone");
 }
 
 // "Make cage" builds an automatic cage on the worker thread, uses it as the
