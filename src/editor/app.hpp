@@ -92,7 +92,10 @@ struct Scene {
     std::uint64_t version = 0;
     MatrixX3d posed;
     const void* mesh = nullptr;
-    bool operator==(const VfBaseKey&) const = default;
+    bool operator==(const VfBaseKey& o) const {  // (Eigen's == needs equal sizes)
+      return binding == o.binding && version == o.version && mesh == o.mesh && posed.rows() == o.posed.rows() &&
+             (posed.rows() == 0 || posed == o.posed);
+    }
   } vf_base_key;
   MatrixX3d vf_positions;     // #V by 3; empty until the mode is first used
   double vf_volume0 = 0.0;    // volume when vector-field editing began
