@@ -363,6 +363,7 @@ bool App::binding_usable() const {
 }
 
 void App::poll_tasks() {
+  poll_layering();
   if (auto r = loader_.poll()) {
     if (r->value) {
       act("Load", [&] { install_loaded(*r->value); });
@@ -413,6 +414,13 @@ void App::update_deformation() {
     } else {
       scene_.deformed = scene_.mesh->V.cast<float>();
     }
+    deformed_layered_ = false;
+    ++layer_gen_;
+    // the strokes on top, unless the user is dragging the gizmo or playing
+    // (replaying strokes every frame would cost the frame rate)
+    if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && ui_.drag != UiState::Drag::Gizmo &&
+        !wf_.playing)
+      start_layering();
     const double t1 = glfwGetTime();
     compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;
@@ -422,6 +430,39 @@ void App::update_deformation() {
   ui_.deform_ms = (glfwGetTime() - t0) * 1000.0;
   mesh_positions_dirty_ = true;
   state_dirty_ = true;
+}
+
+void App::start_layering() {
+  MatrixX3d P = scene_.deformed.cast<double>();
+  std::vector<VfStroke> strokes = scene_.vf_strokes;
+  layer_task_.start(
+      [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
+        progress.set_stage("vector-field strokes");
+        for (std::size_t i = 0; i < strokes.size(); ++i) {
+          progress.check();
+          apply_stroke(P, strokes[i]);
+          progress.set(double(i + 1) / double(strokes.size()));
+        }
+        return P;
+      },
+      layer_gen_);
+}
+
+void App::poll_layering() {
+  auto r = layer_task_.poll();
+  if (!r) return;
+  if (!r->value) {
+    error(r->error);
+    return;
+  }
+  // a newer deformation replaced the one the strokes were replayed on
+  if (r->tag != layer_gen_ || ui_.mode == Mode::VectorField || !scene_.mesh ||
+      r->value->rows() != scene_.mesh->num_vertices())
+    return;
+  scene_.deformed = r->value->cast<float>();
+  compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
+  deformed_layered_ = true;
+  mesh_positions_dirty_ = state_dirty_ = true;
 }
 
 void App::upload() {
@@ -668,7 +709,7 @@ void App::export_obj(const std::string& path) {
   if (!scene_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
   // what a session replays: the control's deformation, then the strokes
   MatrixX3d P = scene_.deformed.cast<double>();
-  const bool layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty();
+  const bool layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
   if (layered)
     for (const VfStroke& st : scene_.vf_strokes) apply_stroke(P, st);
   write_obj(path, *scene_.mesh, P);

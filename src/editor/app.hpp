@@ -305,6 +305,13 @@ class App {
   bool overlay_dirty_ = false;
   std::deque<Edit> undo_, redo_;
   Task<Binding> binder_;
+  // The vector-field strokes replayed on top of a cage or lattice deformation
+  // (modes 1-4), off the UI thread; tag = layer_gen_ when started.
+  Task<MatrixX3d> layer_task_;
+  std::uint64_t layer_gen_ = 0;
+  bool deformed_layered_ = false;  // scene_.deformed includes the strokes
+  void start_layering();
+  void poll_layering();
   Task<LoadedScene> loader_;
   std::string loader_label_;
   // what the running bind job was asked for

@@ -256,7 +256,7 @@ int App::run() {
 }
 
 void App::frame() {
-  const bool busy = binder_.running() || loader_.running() || ui_.drag != UiState::Drag::None ||
+  const bool busy = binder_.running() || loader_.running() || layer_task_.running() || ui_.drag != UiState::Drag::None ||
                     glfwGetTime() - last_activity_ < 1.0 || !options_.screenshot_path.empty() ||
                     !ui_.toasts.empty();
   // releases held back last frame go to ImGui now, before new events
@@ -592,6 +592,7 @@ void App::handle_viewport_input() {
         gizmo_.end_drag();
         const char* names[] = {"Move", "Rotate", "Scale"};
         push_edit(ui_.drag_before, names[int(gizmo_.mode)]);
+        deform_dirty_ = true;  // once more without the drag: the strokes go back on top
       } else if (ui_.drag == UiState::Drag::Click || ui_.drag == UiState::Drag::Box) {
         // pick: nearest point within 10 px (closest to the eye on ties); box: all inside
         const bool shift = ui_.click_modifiers & 1, ctrl = ui_.click_modifiers & 2;

@@ -248,6 +248,7 @@ void App::workflow_state(json& j) const {
   j["vf"] = {{"strokes", scene_.vf_strokes.size()},
              {"under", mode_info(vf_under_).method},
              {"on_deformation", scene_.vf_base_key.binding != nullptr},
+             {"layered", deformed_layered_},
              {"placed", vf_.placed},
              {"stroking", vf_.stroking}};
 }

@@ -171,6 +171,7 @@ void App::delete_key_action() {
 
 void App::toggle_playback() {
   wf_.playing = !wf_.playing;
+  if (!wf_.playing) deform_dirty_ = true;  // paused: the strokes go back on top
   if (wf_.playing) {
     if (wf_.frame >= wf_.last_frame) wf_.frame = wf_.first_frame;
     wf_.play_position = wf_.frame;

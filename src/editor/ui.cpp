@@ -182,9 +182,9 @@ void App::draw_side_panel() {
   if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty()) {
     const int n = int(scene_.vf_strokes.size());
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.4f, 1.0f));
-    ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation: shown in Vector field mode (5), "
-                       "included when exporting and in the session.",
-                       n, n == 1 ? " applies" : "s apply");
+    ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation (hidden while you drag the gizmo "
+                       "or play; edit %s in mode 5).",
+                       n, n == 1 ? " applies" : "s apply", n == 1 ? "it" : "them");
     ImGui::PopStyleColor();
   }
   if (ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField) {

@@ -393,7 +393,8 @@ TEST(Project, AskBeforeReplacing) {
 // Vector-field strokes go on top of the cage's deformation and into the
 // session: pose the cage, press 5, drag on the surface; the headless replay of
 // the saved session gives the exported vertices; undo/redo step the stroke;
-// the session reopens in vector-field mode with the stroke applied.
+// mode 2 shows the stroke on top, also after a re-pose; the session reopens in
+// vector-field mode with the stroke applied.
 TEST(Project, VectorFieldStrokesInSession) {
   const fs::path dir = make_workdir("vfield");
   cd::MatrixX3d exported_V;
@@ -480,7 +481,10 @@ TEST(Project, VectorFieldStrokesInSession) {
     // back to MVC, pose another cage point, back to 5: the stroke is applied
     // again on the new pose, as the session (saved again with Ctrl+S) replays it
     xdo("key 2");
-    const json s5 = ed.wait_for([](const json& s) { return s["mode"] == "mvc" && is_bound(s); }, 10s, "MVC mode");
+    const json s5 = ed.wait_for(
+        [](const json& s) { return s["mode"] == "mvc" && is_bound(s) && s["vf"]["layered"].get<bool>(); }, 10s,
+        "MVC mode with the stroke on top");
+    EXPECT_EQ(vec(s5["deformed"]), stroked) << "mode 2 shows the stroke on top of the cage's deformation";
     const auto scr = vec(s5["control"]["screen"]);
     int j = -1;
     double far = 0;
@@ -492,6 +496,8 @@ TEST(Project, VectorFieldStrokesInSession) {
     }
     ASSERT_GE(j, 0);
     select_and_drag_x(ed, s5, j, -60, 3);
+    const json s5b = ed.wait_for([](const json& s) { return s["vf"]["layered"].get<bool>(); }, 10s,
+                                 "the stroke back on top after the drag");
     xdo("key 5");
     const json s6 = ed.wait_for(
         [](const json& s) { return s["mode"] == "vfield" && s["vf"]["on_deformation"].get<bool>(); }, 10s,
@@ -500,6 +506,7 @@ TEST(Project, VectorFieldStrokesInSession) {
                        Eigen::Map<const cd::MatrixX3d>(stroked.data(), stroked.size() / 3, 3)),
               1e-3)
         << "the new pose shows under the stroke";
+    EXPECT_EQ(vec(s6["deformed"]), vec(s5b["deformed"])) << "mode 5 shows what mode 2 showed";
     xdo("key ctrl+s");
     ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved again");
     std::this_thread::sleep_for(300ms);
