@@ -424,6 +424,7 @@ void App::save_session_action(const std::string& path) {
   doc_ = take_snapshot();
   last_save_folder_ = fs::path(path).parent_path().string();
   state_dirty_ = true;
+  update_title();  // now, not next frame: the state file and the title agree
   notify("Saved the session " + path);
 }
 

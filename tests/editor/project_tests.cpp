@@ -81,6 +81,17 @@ cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
   return cd::read_mesh(out.string()).V;
 }
 
+// Whether a window whose title matches the regex appears within 5 s (the
+// title reaches the X server a frame or two after the state file says so).
+bool window_titled(const std::string& regex) {
+  const std::string cmd = std::string(XDOTOOL) + " search --name '" + regex + "' > /dev/null";
+  for (int k = 0; k < 50; ++k) {
+    if (std::system(cmd.c_str()) == 0) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
 // `cagedeform session dir/default_mesh.json -o dir/replay.obj`: its vertices.
 cd::MatrixX3d replay(const fs::path& dir) {
   const std::string cmd = std::string(CAGEDEFORM_BIN) + " session " + (dir / "default_mesh.json").string() + " -o " +
@@ -116,8 +127,7 @@ TEST(Project, SaveReplayOpen) {
     moved = vec(s2["control"]["points"]);
     EXPECT_GT(moved[3 * i] - vec(s0["control"]["points"])[3 * i], 0.0);
     EXPECT_TRUE(s2["session"]["dirty"].get<bool>()) << "the drag is an unsaved change";
-    EXPECT_EQ(std::system((std::string(XDOTOOL) + " search --name '\\*' > /dev/null").c_str()), 0)
-        << "the title shows * for unsaved changes";
+    EXPECT_TRUE(window_titled("\\*")) << "the title shows * for unsaved changes";
 
     xdo("key ctrl+s");  // untitled: the browser proposes default_mesh.json
     ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
@@ -127,8 +137,7 @@ TEST(Project, SaveReplayOpen) {
                                 "the session saved");
     EXPECT_FALSE(s3["session"]["dirty"].get<bool>());
     ASSERT_TRUE(fs::exists(dir / "default_mesh.json"));
-    EXPECT_EQ(std::system((std::string(XDOTOOL) + " search --name '^default_mesh.json - cagedeform$' > /dev/null").c_str()), 0)
-        << "the title names the session without *";
+    EXPECT_TRUE(window_titled("^default_mesh.json - cagedeform$")) << "the title names the session without *";
 
     exported_V = export_through_browser(ed, dir);
     ASSERT_GT(exported_V.rows(), 0);
