@@ -410,7 +410,8 @@ void App::update_deformation() {
       if (d) d->deform(*scene_.binding, posed, scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
-      scene_.deformed = scene_.vf_positions.cast<float>();
+      scene_.deformed = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions.cast<float>()
+                                                                                  : scene_.mesh->V.cast<float>();
     } else {
       scene_.deformed = scene_.mesh->V.cast<float>();
     }

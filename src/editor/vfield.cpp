@@ -45,8 +45,16 @@ MatrixX3d App::vf_replay(const std::vector<VfStroke>& strokes) const {
 
 void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positions) {
   scene_.vf_strokes = std::move(strokes);
-  scene_.vf_positions = positions ? *positions : vf_replay(scene_.vf_strokes);
-  scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+  const int nv = scene_.mesh ? scene_.mesh->num_vertices() : 0;
+  if (positions) {
+    scene_.vf_positions = *positions;
+  } else if (scene_.vf_base.rows() == nv && nv > 0) {
+    scene_.vf_positions = vf_replay(scene_.vf_strokes);
+  } else {  // no base yet: vf_update_base computes both when mode 5 is entered
+    scene_.vf_positions = MatrixX3d();
+    scene_.vf_base_key = {};
+  }
+  if (nv > 0 && scene_.vf_positions.rows() == nv) scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
   deform_dirty_ = state_dirty_ = true;
 }
 
