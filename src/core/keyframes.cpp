@@ -116,8 +116,7 @@ std::vector<std::string> export_frame_sequence(const Mesh& mesh, const Deformer&
     posed.points = track.evaluate(f);
     deformer.deform(binding, posed, P);
     MatrixX3d Pd = P.cast<double>();
-    if (strokes)
-      for (const VfStroke& s : *strokes) apply_stroke(Pd, s);
+    if (strokes) apply_strokes(Pd, *strokes, &progress);
     const std::string path = frame_file_name(pattern, f);
     write_obj(path, mesh, Pd);
     written.push_back(path);

@@ -294,10 +294,7 @@ ReplayResult replay_session(const Session& s, Progress& progress) {
     r.P = r.mesh.V;
   }
   progress.set_stage("vector-field strokes");
-  for (const VfStroke& st : s.strokes) {
-    progress.check();
-    apply_stroke(r.P, st);
-  }
+  apply_strokes(r.P, s.strokes, &progress);
   progress.set(1.0);
   return r;
 }

@@ -22,7 +22,7 @@
 // Replay (what `cagedeform session S.json -o OUT.obj` and the editor's export
 // compute, so both give the same vertices):
 //   P = deform(bind(mesh, rest control, options), posed points)   (float, as the editor)
-//   then every vector-field stroke in order: cd::apply_stroke(P as double, stroke).
+//   then every vector-field stroke in order: cd::apply_strokes(P as double, strokes).
 // A session without control ("kind": "none") starts from the mesh's rest positions.
 //
 // Usage (editor):

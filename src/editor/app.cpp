@@ -354,12 +354,28 @@ void App::request_bind() {
   });
 }
 
-bool App::binding_usable() const {
-  if (!scene_.binding || ui_.mode == Mode::VectorField) return false;
-  const ControlState& c = active();
-  return c.valid() && scene_.binding_which == active_which() && scene_.binding_version == c.version &&
+bool App::binding_fits(const ControlState& c, Which which) const {
+  return scene_.binding && c.valid() && scene_.binding_which == which && scene_.binding_version == c.version &&
          scene_.binding->num_controls == c.size() &&
          scene_.binding->num_vertices == (scene_.mesh ? scene_.mesh->num_vertices() : -1);
+}
+
+bool App::binding_usable() const { return ui_.mode != Mode::VectorField && binding_fits(active(), active_which()); }
+
+bool App::deform_bound(const ControlState& c, MatrixX3f& out) const {
+  Control posed;
+  posed.points = c.posed;
+  posed.faces = c.rest->faces;
+  posed.lattice = c.rest->lattice;
+  const Deformer* d = find_deformer(scene_.binding->method);
+  if (!d) d = find_deformer(bind_method_);
+  if (!d) return false;
+  // small products run on this thread alone: waking an OpenMP team
+  // costs more than the work (and competes with a running bind)
+  const double work = double(scene_.binding->num_vertices) * scene_.binding->num_controls;
+  omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
+  d->deform(*scene_.binding, posed, out);
+  return true;
 }
 
 void App::poll_tasks() {
@@ -397,17 +413,7 @@ void App::update_deformation() {
   const auto t0 = glfwGetTime();
   try {
     if (binding_usable()) {
-      Control posed;
-      posed.points = active().posed;
-      posed.faces = active().rest->faces;
-      posed.lattice = active().rest->lattice;
-      const Deformer* d = find_deformer(scene_.binding->method);
-      if (!d) d = find_deformer(bind_method_);
-      // small products run on this thread alone: waking an OpenMP team
-      // costs more than the work (and competes with a running bind)
-      const double work = double(scene_.binding->num_vertices) * scene_.binding->num_controls;
-      omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
-      if (d) d->deform(*scene_.binding, posed, scene_.deformed);
+      deform_bound(active(), scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
       scene_.deformed = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions.cast<float>()
@@ -438,12 +444,7 @@ void App::start_layering() {
   std::vector<VfStroke> strokes = scene_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
-        progress.set_stage("vector-field strokes");
-        for (std::size_t i = 0; i < strokes.size(); ++i) {
-          progress.check();
-          apply_stroke(P, strokes[i]);
-          progress.set(double(i + 1) / double(strokes.size()));
-        }
+        apply_strokes(P, strokes, &progress);
         return P;
       },
       layer_gen_);
@@ -711,8 +712,7 @@ void App::export_obj(const std::string& path) {
   // what a session replays: the control's deformation, then the strokes
   MatrixX3d P = scene_.deformed.cast<double>();
   const bool layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
-  if (layered)
-    for (const VfStroke& st : scene_.vf_strokes) apply_stroke(P, st);
+  if (layered) apply_strokes(P, scene_.vf_strokes);
   write_obj(path, *scene_.mesh, P);
   last_save_folder_ = fs::path(path).parent_path().string();
   notify("Exported " + path +

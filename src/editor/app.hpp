@@ -287,7 +287,12 @@ class App {
   void undo();
   void redo();
   void frame_selection(bool all);
-  bool binding_usable() const;
+  bool binding_usable() const;  // binding_fits(active()) outside vector-field mode
+  // Whether the binding in use was computed for control c (as `which`) and the mesh.
+  bool binding_fits(const ControlState& c, Which which) const;
+  // The mesh through the binding in use with c's posed points (#V by 3,
+  // float); false when its method is not in this build. Needs binding_fits(c).
+  bool deform_bound(const ControlState& c, MatrixX3f& out) const;
 
   void notify(std::string text, bool warning = false);
   void error(std::string text);

@@ -39,7 +39,7 @@ void App::vf_enter() {
 
 MatrixX3d App::vf_replay(const std::vector<VfStroke>& strokes) const {
   MatrixX3d P = scene_.vf_base;
-  for (const VfStroke& st : strokes) apply_stroke(P, st);
+  apply_strokes(P, strokes);
   return P;
 }
 
@@ -67,9 +67,7 @@ void App::vf_update_base() {
   const ControlState& c = active();
   Scene::VfBaseKey key;
   key.mesh = scene_.mesh.get();
-  const bool bound = scene_.binding && c.valid() && scene_.binding_which == active_which() &&
-                     scene_.binding_version == c.version && scene_.binding->num_controls == c.size() &&
-                     scene_.binding->num_vertices == scene_.mesh->num_vertices();
+  const bool bound = binding_fits(c, active_which());
   if (bound) {
     key.binding = scene_.binding.get();
     key.version = c.version;
@@ -77,20 +75,14 @@ void App::vf_update_base() {
   }
   if (key == scene_.vf_base_key && scene_.vf_base.rows() == scene_.mesh->num_vertices()) return;
   const double t0 = glfwGetTime();
-  if (bound) {
-    Control posed;
-    posed.points = c.posed;
-    posed.faces = c.rest->faces;
-    posed.lattice = c.rest->lattice;
-    const Deformer* d = find_deformer(scene_.binding->method);
-    MatrixX3f P;
-    if (d) d->deform(*scene_.binding, posed, P);
-    scene_.vf_base = d ? MatrixX3d(P.cast<double>()) : scene_.mesh->V;
+  MatrixX3f P;
+  if (bound && deform_bound(c, P)) {
+    scene_.vf_base = P.cast<double>();
   } else {
     scene_.vf_base = scene_.mesh->V;
     if (c.valid() && c.posed != c.rest->points)
       notify("The control is posed but not bound, so the vector-field tool works on the undeformed mesh; "
-             "bind it first (B in its mode) to edit on top of the pose.",
+             "bind it first (Ctrl+B in its mode) to edit on top of the pose.",
              true);
   }
   scene_.vf_base_key = std::move(key);

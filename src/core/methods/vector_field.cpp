@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/progress.hpp"
 #include "core/geometry.hpp"
 
 #ifdef _OPENMP
@@ -347,6 +348,13 @@ VfStepResult apply_stroke(MatrixX3d& V, const VfStroke& stroke, const VfOptions&
   }
   for (unsigned char e : ever) total.moved += e;
   return total;
+}
+
+void apply_strokes(MatrixX3d& V, const std::vector<VfStroke>& strokes, Progress* progress) {
+  for (const VfStroke& st : strokes) {
+    if (progress) progress->check();
+    apply_stroke(V, st);
+  }
 }
 
 VfStroke make_uniform_stroke(const VfTool& tool, const VfStep& total, int n_steps) {

@@ -73,6 +73,8 @@
 
 namespace cd {
 
+class Progress;
+
 enum class VfToolKind { Translate, Rotate, Twist };
 
 // "translate", "bend" (rotate), "twist".
@@ -171,6 +173,11 @@ VfStepResult apply_stroke_step(MatrixX3d& V, VfTool& tool, const VfStep& step,
 // Replays a stroke from stroke.start on V; returns the total of moved
 // (vertices moved by at least one step, counted once) and substeps.
 VfStepResult apply_stroke(MatrixX3d& V, const VfStroke& stroke, const VfOptions& options = {});
+
+// Replays strokes in order on V (the session's replay after the cage
+// deformation). With progress, checks for a cancel before each stroke
+// (throws Cancelled; V then holds the strokes replayed so far).
+void apply_strokes(MatrixX3d& V, const std::vector<VfStroke>& strokes, Progress* progress = nullptr);
 
 // A stroke that performs `total` in n_steps equal steps (the command line's
 // --steps): translate total.move, or rotate/twist total.angle.
