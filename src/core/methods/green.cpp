@@ -254,18 +254,26 @@ struct CageSoA {
   std::vector<double> nx, ny, nz;
 };
 
-CageSoA make_soa(const MatrixX3d& CV, const MatrixX3i& CF) {
+// Unit normals of the cage's triangles (zero for a degenerate one).
+std::vector<V3> face_normals(const MatrixX3d& CV, const MatrixX3i& CF) {
+  std::vector<V3> n(CF.rows());
+  for (int j = 0; j < CF.rows(); ++j) {
+    const V3 a = CV.row(CF(j, 0)), b = CV.row(CF(j, 1)), c = CV.row(CF(j, 2));
+    const V3 x = (b - a).cross(c - a);
+    const double l = x.norm();
+    n[j] = l > 0 ? V3(x / l) : V3::Zero();
+  }
+  return n;
+}
+
+CageSoA make_soa(const MatrixX3i& CF, const std::vector<V3>& normals) {
   CageSoA c;
   const int nt = static_cast<int>(CF.rows());
   for (auto* v : {&c.i0, &c.i1, &c.i2}) v->resize(nt);
   for (auto* v : {&c.nx, &c.ny, &c.nz}) v->resize(nt);
   for (int j = 0; j < nt; ++j) {
     c.i0[j] = CF(j, 0), c.i1[j] = CF(j, 1), c.i2[j] = CF(j, 2);
-    const V3 a = CV.row(CF(j, 0)), b = CV.row(CF(j, 1)), d = CV.row(CF(j, 2));
-    const V3 x = (b - a).cross(d - a);
-    const double l = x.norm();
-    const V3 n = l > 0 ? V3(x / l) : V3::Zero();
-    c.nx[j] = n[0], c.ny[j] = n[1], c.nz[j] = n[2];
+    c.nx[j] = normals[j][0], c.ny[j] = normals[j][1], c.nz[j] = normals[j][2];
   }
   return c;
 }
@@ -370,16 +378,6 @@ double green_point_simd(const V3& eta, const MatrixX3d& CV, const CageSoA& cage,
   return sum;
 }
 
-std::vector<V3> face_normals(const MatrixX3d& CV, const MatrixX3i& CF) {
-  std::vector<V3> n(CF.rows());
-  for (int j = 0; j < CF.rows(); ++j) {
-    const V3 a = CV.row(CF(j, 0)), b = CV.row(CF(j, 1)), c = CV.row(CF(j, 2));
-    const V3 x = (b - a).cross(c - a);
-    const double l = x.norm();
-    n[j] = l > 0 ? V3(x / l) : V3::Zero();
-  }
-  return n;
-}
 
 // Runs green_point over the rows of X in parallel; store(v, phi, psi, inside)
 // receives each row (called from worker threads, once per row).
@@ -387,7 +385,7 @@ template <class Store>
 void green_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, int threads,
                 Progress& progress, bool reference, Store&& store) {
   const std::vector<V3> normals = face_normals(CV, CF);
-  const CageSoA soa = make_soa(CV, CF);
+  const CageSoA soa = make_soa(CF, normals);
   const int nx = static_cast<int>(X.rows());
   const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
   std::atomic<int> done{0};
