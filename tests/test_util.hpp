@@ -73,4 +73,36 @@ inline std::string temp_dir(const std::string& tag) {
   return dir.string();
 }
 
+// Möller-Trumbore: does the closed segment p + s (q - p), s in [0, 1], hit the
+// triangle (a, b, c)? A segment in the triangle's plane counts as no hit (for
+// two triangles, the pair's other edges catch it). Independent of the core's
+// geometry, for checking what the core builds.
+inline bool segment_hits_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
+  const Eigen::Vector3d h = d.cross(e2);
+  const double det = e1.dot(h);
+  const double scale = e1.norm() * e2.norm() * d.norm();
+  if (std::abs(det) <= 1e-14 * scale) return false;
+  const double inv = 1.0 / det;
+  const Eigen::Vector3d s = p - a;
+  const double u = inv * s.dot(h);
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d qv = s.cross(e1);
+  const double v = inv * d.dot(qv);
+  if (v < 0.0 || u + v > 1.0) return false;
+  const double t = inv * e2.dot(qv);
+  return t >= 0.0 && t <= 1.0;
+}
+
+// Two non-coplanar triangles (three corners each) intersect iff an edge of
+// one hits the other.
+inline bool triangles_intersect(const Eigen::Vector3d* A, const Eigen::Vector3d* B) {
+  for (int e = 0; e < 3; ++e) {
+    if (segment_hits_triangle(A[e], A[(e + 1) % 3], B[0], B[1], B[2])) return true;
+    if (segment_hits_triangle(B[e], B[(e + 1) % 3], A[0], A[1], A[2])) return true;
+  }
+  return false;
+}
+
 }  // namespace cd::test

@@ -23,34 +23,6 @@ using cd::MatrixX3d;
 using cd::MatrixX3i;
 using Vec3 = Eigen::Vector3d;
 
-// Möller-Trumbore: does the closed segment p + s (q - p), s in [0, 1], hit the
-// triangle (a, b, c)? Parallel segments (coplanar) count as no hit.
-bool segment_hits(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 d = q - p, e1 = b - a, e2 = c - a;
-  const Vec3 h = d.cross(e2);
-  const double det = e1.dot(h);
-  const double scale = e1.norm() * e2.norm() * d.norm();
-  if (std::abs(det) <= 1e-14 * scale) return false;
-  const double inv = 1.0 / det;
-  const Vec3 s = p - a;
-  const double u = inv * s.dot(h);
-  if (u < 0.0 || u > 1.0) return false;
-  const Vec3 qv = s.cross(e1);
-  const double v = inv * d.dot(qv);
-  if (v < 0.0 || u + v > 1.0) return false;
-  const double t = inv * e2.dot(qv);
-  return t >= 0.0 && t <= 1.0;
-}
-
-// Two non-coplanar triangles intersect iff an edge of one hits the other.
-bool tri_tri(const Vec3 A[3], const Vec3 B[3]) {
-  for (int e = 0; e < 3; ++e) {
-    if (segment_hits(A[e], A[(e + 1) % 3], B[0], B[1], B[2])) return true;
-    if (segment_hits(B[e], B[(e + 1) % 3], A[0], A[1], A[2])) return true;
-  }
-  return false;
-}
-
 void corners(const MatrixX3d& V, const MatrixX3i& F, int f, Vec3 out[3]) {
   for (int k = 0; k < 3; ++k) out[k] = V.row(F(f, k)).transpose();
 }
@@ -75,7 +47,7 @@ int mesh_cage_crossings(const MatrixX3d& CV, const MatrixX3i& CF, const MatrixX3
     for (int f = 0; f < int(MF.rows()); ++f) {
       Vec3 B[3];
       corners(MV, MF, f, B);
-      if (boxes_overlap(A, B) && tri_tri(A, B)) ++count;
+      if (boxes_overlap(A, B) && cd::test::triangles_intersect(A, B)) ++count;
     }
   }
   return count;
@@ -98,10 +70,10 @@ int self_intersections(const MatrixX3d& V, const MatrixX3i& F) {
       if (shared >= 2) continue;
       bool hit = false;
       if (shared == 1) {
-        hit = segment_hits(A[(sa + 1) % 3], A[(sa + 2) % 3], B[0], B[1], B[2]) ||
-              segment_hits(B[(sb + 1) % 3], B[(sb + 2) % 3], A[0], A[1], A[2]);
+        hit = cd::test::segment_hits_triangle(A[(sa + 1) % 3], A[(sa + 2) % 3], B[0], B[1], B[2]) ||
+              cd::test::segment_hits_triangle(B[(sb + 1) % 3], B[(sb + 2) % 3], A[0], A[1], A[2]);
       } else {
-        hit = tri_tri(A, B);
+        hit = cd::test::triangles_intersect(A, B);
       }
       if (hit) ++count;
     }
@@ -139,8 +111,8 @@ TEST(AutoCageChecker, DetectsCrossingAndSeparateTriangles) {
   const Vec3 A[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   const Vec3 crossing[3] = {{0.2, 0.2, -1}, {0.2, 0.2, 1}, {2, 2, 0.5}};
   const Vec3 apart[3] = {{0.2, 0.2, 0.1}, {0.6, 0.2, 0.1}, {0.2, 0.6, 0.1}};
-  EXPECT_TRUE(tri_tri(A, crossing));
-  EXPECT_FALSE(tri_tri(A, apart));
+  EXPECT_TRUE(cd::test::triangles_intersect(A, crossing));
+  EXPECT_FALSE(cd::test::triangles_intersect(A, apart));
 }
 
 class AutoCageOnRealMesh : public ::testing::TestWithParam<std::string> {};

@@ -16,6 +16,7 @@
 #include "core/geometry.hpp"
 #include "core/io/mesh_io.hpp"
 #include "core/methods/vector_field.hpp"
+#include "test_util.hpp"
 
 namespace {
 
@@ -67,36 +68,6 @@ void make_icosphere(int levels, MatrixX3d& V, MatrixX3i& F) {
   for (int i = 0; i < F.rows(); ++i) F.row(i) << T[i][0], T[i][1], T[i][2];
 }
 
-// Segment [p, q] crosses triangle (a, b, c)? Möller–Trumbore; a segment in the
-// triangle's plane counts as no crossing (the pair's other edges catch it).
-bool segment_hits_triangle(const Vector3d& p, const Vector3d& q, const Vector3d& a,
-                           const Vector3d& b, const Vector3d& c) {
-  const Vector3d dir = q - p;
-  const Vector3d e1 = b - a, e2 = c - a;
-  const Vector3d h = dir.cross(e2);
-  const double det = e1.dot(h);
-  const double scale = e1.norm() * e2.norm() * dir.norm();
-  if (std::abs(det) <= 1e-14 * scale) return false;
-  const double inv = 1.0 / det;
-  const Vector3d s = p - a;
-  const double u = inv * s.dot(h);
-  if (u < 0.0 || u > 1.0) return false;
-  const Vector3d qv = s.cross(e1);
-  const double v = inv * dir.dot(qv);
-  if (v < 0.0 || u + v > 1.0) return false;
-  const double t = inv * e2.dot(qv);
-  return t >= 0.0 && t <= 1.0;
-}
-
-// Two non-coplanar triangles intersect iff an edge of one crosses the other.
-bool triangles_intersect(const std::array<Vector3d, 3>& A, const std::array<Vector3d, 3>& B) {
-  for (int e = 0; e < 3; ++e) {
-    if (segment_hits_triangle(A[e], A[(e + 1) % 3], B[0], B[1], B[2])) return true;
-    if (segment_hits_triangle(B[e], B[(e + 1) % 3], A[0], A[1], A[2])) return true;
-  }
-  return false;
-}
-
 // Number of pairs of triangles sharing no vertex that intersect. A uniform
 // grid over the triangles' boxes; each pair is tested in one cell only (the
 // cell holding the lower corner of the two boxes' overlap).
@@ -136,7 +107,7 @@ int count_self_intersections(const MatrixX3d& V, const MatrixX3i& F) {
                                            V.row(F(f, 2)).transpose()};
         const std::array<Vector3d, 3> B = {V.row(F(g, 0)).transpose(), V.row(F(g, 1)).transpose(),
                                            V.row(F(g, 2)).transpose()};
-        if (triangles_intersect(A, B)) ++count;
+        if (cd::test::triangles_intersect(A.data(), B.data())) ++count;
       }
     }
   }
