@@ -34,6 +34,14 @@ void move_to(int x, int y) {
   std::this_thread::sleep_for(250ms);
 }
 
+// The state once the default scene is bound and a few frames have settled
+// the layout (the panels' sizes, hence the viewport, move in the first ones).
+json settled_default_scene(Editor& ed) {
+  ed.wait_for(is_bound, 120s, "the default scene bound");
+  std::this_thread::sleep_for(300ms);
+  return ed.state();
+}
+
 // Clicks control point i and drags the gizmo's x arrow by px pixels; returns
 // the state after the edit landed on the history.
 json select_and_drag_x(Editor& ed, const json& s0, int i, double px, int undo_after) {
@@ -117,9 +125,7 @@ TEST(Project, SaveReplayOpen) {
   std::vector<double> moved;
   {
     Editor ed(dir, {});
-    json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-    std::this_thread::sleep_for(300ms);
-    s0 = ed.state();
+    json s0 = settled_default_scene(ed);
     EXPECT_FALSE(s0["session"]["dirty"].get<bool>());
     const int i = isolated_point(s0);
     ASSERT_GE(i, 0);
@@ -151,8 +157,7 @@ TEST(Project, SaveReplayOpen) {
 
   // a fresh editor opens the session with Ctrl+O: the pose comes back
   Editor ed(dir, {});
-  ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
+  settled_default_scene(ed);
   xdo("key ctrl+o");
   ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
   std::this_thread::sleep_for(200ms);
@@ -182,9 +187,7 @@ TEST(Project, SaveReplayOpen) {
 TEST(Project, QuitKeepsWork) {
   const fs::path dir = make_workdir("quit");
   Editor ed(dir, {});
-  json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
-  s0 = ed.state();
+  json s0 = settled_default_scene(ed);
   select_and_drag_x(ed, s0, isolated_point(s0), 60, 1);
   xdo("key ctrl+q");
   for (int k = 0; k < 100 && ed.alive(); ++k) std::this_thread::sleep_for(100ms);
@@ -203,9 +206,7 @@ TEST(Project, Recovery) {
   std::vector<double> moved;
   {
     Editor ed(dir, {}, 1.0);
-    json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-    std::this_thread::sleep_for(300ms);
-    s0 = ed.state();
+    json s0 = settled_default_scene(ed);
     EXPECT_TRUE(s0["session"]["recoveries"].empty());
     const json s2 = select_and_drag_x(ed, s0, isolated_point(s0), 60, 1);
     moved = vec(s2["control"]["points"]);
@@ -238,8 +239,7 @@ TEST(Project, BadSession) {
   const std::string sentence = cli_error(dir, "session " + (dir / "future.json").string() + " -o " + (dir / "o.obj").string());
   ASSERT_FALSE(sentence.empty());
   Editor ed(dir, {});
-  const json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
+  const json s0 = settled_default_scene(ed);
   xdo("key ctrl+o");
   ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
   std::this_thread::sleep_for(200ms);
@@ -258,9 +258,7 @@ TEST(Project, BadSession) {
 TEST(Project, SoftSelection) {
   const fs::path dir = make_workdir("soft");
   Editor ed(dir, {});
-  json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
-  s0 = ed.state();
+  json s0 = settled_default_scene(ed);
   const auto rest = vec(s0["control"]["points"]);
   const int i = isolated_point(s0);
   const auto scr = vec(s0["control"]["screen"]);
@@ -295,9 +293,7 @@ TEST(Project, SoftSelection) {
 TEST(Project, Keyframes) {
   const fs::path dir = make_workdir("keys");
   Editor ed(dir, {});
-  json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
-  s0 = ed.state();
+  json s0 = settled_default_scene(ed);
   const auto rest = vec(s0["control"]["points"]);
   const int i = isolated_point(s0);
   const auto scr = vec(s0["control"]["screen"]);
@@ -353,9 +349,7 @@ TEST(Project, Keyframes) {
 TEST(Project, AutoCage) {
   const fs::path dir = make_workdir("autocage");
   Editor ed(dir, {});
-  json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
-  s0 = ed.state();
+  json s0 = settled_default_scene(ed);
   const auto b = vec(s0["auto_cage"]["button"]);
   auto [bx, by] = ed.screen(s0, b[0], b[1]);
   move_to(bx, by);
@@ -378,9 +372,7 @@ TEST(Project, AskBeforeReplacing) {
   const fs::path dir = make_workdir("replace");
   fs::copy_file(fs::path(CAGEDEFORM_SOURCE_DIR) / "assets" / "default_mesh.obj", dir / "other.obj");
   Editor ed(dir, {});
-  json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-  std::this_thread::sleep_for(300ms);
-  s0 = ed.state();
+  json s0 = settled_default_scene(ed);
   const auto edited = vec(select_and_drag_x(ed, s0, isolated_point(s0), 60, 1)["control"]["points"]);
   xdo("key ctrl+o");
   ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
@@ -410,9 +402,7 @@ TEST(Project, VectorFieldStrokesInSession) {
   std::vector<double> cage_only;
   {
     Editor ed(dir, {});
-    json s0 = ed.wait_for(is_bound, 120s, "the default scene bound");
-    std::this_thread::sleep_for(300ms);
-    s0 = ed.state();
+    json s0 = settled_default_scene(ed);
     const int i = isolated_point(s0);
     ASSERT_GE(i, 0);
     select_and_drag_x(ed, s0, i, 80, 1);
