@@ -1,9 +1,11 @@
 // Bind cost per vertex-triangle pair of the closed-form cage coordinates, all
 // through the deformer seam in one run on the same points and cage: MVC,
 // Green, Wachspress and biharmonic, on armadillo's 26,002 vertices in its
-// convex 242-vertex, 480-triangle ellipsoid cage (Wachspress needs a convex
-// cage). pairs_per_s = vertices x cage triangles / bind time. Figures, not
-// pass/fail:
+// convex 152-vertex, 300-triangle ellipsoid cage (the size of the biharmonic
+// paper's timing; Wachspress needs a convex cage). pairs_per_s = vertices x
+// cage triangles / bind time; for biharmonic, cage_s is the part spent on
+// the cage alone (its constraints and their solve) and point_pairs_per_s the
+// rate of the rest. Figures, not pass/fail:
 //   build/bin/bench_coords
 #include <benchmark/benchmark.h>
 
@@ -23,7 +25,7 @@ const cd::Mesh& points() {
 const cd::Control& cage() {
   static const cd::Control c = [] {
     const cd::Mesh a = cd::read_mesh(std::string(CAGEDEFORM_TEST_DATA) + "/armadillo.off");
-    return cd::test::enclosing_cage(a.V, 24, 11);
+    return cd::test::enclosing_cage(a.V, 15, 11);
   }();
   return c;
 }
@@ -34,17 +36,28 @@ void BindPairs(benchmark::State& state, const char* method) {
     state.SkipWithError("method not in this build");
     return;
   }
+  double cage_s = 0.0, total_s = 0.0;
   for (auto _ : state) {
     cd::Progress p;
-    benchmark::DoNotOptimize(d->bind(points(), cage(), {}, p));  // the whole bind: cage set-up, coordinates, float storage
+    // The whole bind: cage set-up, coordinates, float storage.
+    const cd::Binding b = d->bind(points(), cage(), {}, p);
+    for (const auto& [k, v] : b.stats)
+      if (k == "cage_s") cage_s += v;
+    total_s += b.bind_seconds;
+    benchmark::DoNotOptimize(b.dense.data());
   }
   const double pairs = static_cast<double>(points().num_vertices()) * cage().num_faces();
   state.counters["pairs_per_s"] =
       benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  if (cage_s > 0.0) {
+    state.counters["cage_s"] = cage_s / state.iterations();
+    state.counters["point_pairs_per_s"] = pairs * state.iterations() / (total_s - cage_s);
+  }
 }
 BENCHMARK_CAPTURE(BindPairs, mvc, "mvc")->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK_CAPTURE(BindPairs, green, "green")->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK_CAPTURE(BindPairs, wachspress, "wachspress")->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK_CAPTURE(BindPairs, biharmonic, "biharmonic")->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace
 

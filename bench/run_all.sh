@@ -23,7 +23,7 @@ echo "== CLI --stats, armadillo in its automatic 250-vertex cage"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 "$bin/cagedeform" cage --mesh "$build/test-data/armadillo.off" --target-vertices 250 -o "$tmp/cage.obj" >/dev/null
-for m in mvc green harmonic; do
+for m in mvc green harmonic biharmonic; do
   "$bin/cagedeform" deform --mesh "$build/test-data/armadillo.off" --cage "$tmp/cage.obj" \
     --method "$m" -o "$tmp/out.obj" --stats
 done

@@ -16,6 +16,8 @@ std::unique_ptr<Deformer> make_mvc_deformer();
 // REGISTRY-DECLARATIONS (one line per method; keep this marker)
 std::unique_ptr<Deformer> make_qmvc_deformer();
 std::unique_ptr<Deformer> make_wachspress_deformer();
+std::unique_ptr<Deformer> make_biharmonic_deformer();
+std::unique_ptr<Deformer> make_biharmonic_exact_deformer();
 std::unique_ptr<Deformer> make_ffd_deformer();
 std::unique_ptr<Deformer> make_green_deformer();
 std::unique_ptr<Deformer> make_harmonic_deformer();
@@ -26,6 +28,8 @@ const std::vector<const Deformer*>& all_deformers() {
     v.push_back(make_mvc_deformer());
     // REGISTRY-ENTRIES (one line per method; keep this marker)
     v.push_back(make_wachspress_deformer());
+    v.push_back(make_biharmonic_deformer());
+    v.push_back(make_biharmonic_exact_deformer());
     v.push_back(make_ffd_deformer());
     v.push_back(make_harmonic_deformer());
     v.push_back(make_green_deformer());

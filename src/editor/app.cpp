@@ -36,6 +36,8 @@ const std::vector<ModeInfo>& modes() {
       {Mode::Qmvc, "qmvc", "Quad mean value (QMVC)", "6"},
       // Keys 1-5 index this list; the methods below have no key.
       {Mode::Wachspress, "wachspress", "Wachspress (convex)", ""},
+      {Mode::Biharmonic, "biharmonic", "Biharmonic (Thiery et al.)", ""},
+      {Mode::BiharmonicExact, "biharmonic_exact", "Biharmonic, exact normals", ""},
   };
   return m;
 }

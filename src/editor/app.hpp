@@ -32,7 +32,7 @@
 
 namespace cd::editor {
 
-enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress };
+enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress, Biharmonic, BiharmonicExact };
 struct ModeInfo {
   Mode mode;
   const char* method;  // registry name

@@ -10,7 +10,7 @@ struct LaunchOptions {
   std::string cage_path;        // empty: default cage / offer a lattice or box cage
   std::string screenshot_path;  // non-empty: bind, render one 1280x800 frame, save PNG, exit
   std::string frame_log_path;   // non-empty: append one line per frame with its time in ms
-  std::string method;           // initial mode: ffd, mvc, harmonic, green, wachspress, vfield; empty: the scene's
+  std::string method;           // initial mode: ffd, mvc, harmonic, green, wachspress, biharmonic(_exact), vfield; empty: the scene's
   int grid = 0;                 // harmonic grid resolution; 0: the default (64)
   // Test hook: after every frame in which the scene, camera or selection
   // changed, write a JSON snapshot (camera matrix, window position, control

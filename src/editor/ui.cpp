@@ -187,6 +187,11 @@ void App::draw_side_panel() {
     ImGui::TextDisabled("WACHSPRESS COORDINATES");
     ImGui::TextWrapped("Rational, positive weights for convex cages (trilinear on a box); only the "
                        "cage's corners move the mesh.");
+  } else if (ui_.mode == Mode::Biharmonic || ui_.mode == Mode::BiharmonicExact) {
+    ImGui::TextDisabled("BIHARMONIC COORDINATES");
+    ImGui::TextWrapped(ui_.mode == Mode::Biharmonic
+                           ? "Vertex and face-normal weights with smooth bends (closed form, 2024); rigid motions exact."
+                           : "Biharmonic, with normals moved by the cage's affine fit: affine maps exact.");
   }
   if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty()) {
     const int n = int(scene_.vf_strokes.size());
