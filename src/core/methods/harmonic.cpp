@@ -107,6 +107,8 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
 
   // ---- cuts: where segments between neighbouring cell centres cross the cage.
   const std::vector<Cut> cuts = harmonic_detail::grid_cuts(CV, CF, grid, progress);
+  const std::vector<harmonic_detail::BoundaryValue> bvals =
+      harmonic_detail::boundary_values(cuts, CV, CF, options.polygons);
   std::vector<std::uint8_t> flags(ncells, 0);  // bits 0..5: direction q is cut
   for (const Cut& c : cuts) flags[c.key / 6] |= static_cast<std::uint8_t>(1u << (c.key % 6));
   progress.set(0.01);
@@ -285,15 +287,15 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   auto solve_block = [&](int blk, harmonic_detail::Work& w, std::vector<float>& ev) {
     const int col0 = blk * K;
     const int ncols = std::min(K, nc - col0);
-    // Boundary value of column r at cut k: the barycentric weight of cage
-    // vertex col0 + r in the cut's triangle.
+    // Boundary value of column r at cut k: the weight of cage vertex
+    // col0 + r in the cut's triangle (barycentric) or quad (bilinear).
     auto bvalue = [&](int k, int r) -> float {
       const int vtx = col0 + r;
       if (r >= ncols) return 0.f;
-      const Cut& c = cuts[k];
+      const harmonic_detail::BoundaryValue& b = bvals[k];
       float s = 0.f;
-      for (int q = 0; q < 3; ++q)
-        if (CF(c.tri, q) == vtx) s += c.bary[q];
+      for (int q = 0; q < 4; ++q)
+        if (b.v[q] == vtx) s += b.w[q];
       return s;
     };
     std::fill(w.bv.begin(), w.bv.end(), 0.f);
@@ -437,6 +439,7 @@ class HarmonicDeformer final : public Deformer {
   std::string_view name() const override { return "harmonic"; }
   std::string_view label() const override { return "Harmonic"; }
   std::string_view outside_behaviour() const override { return kHarmonicOutsideBehaviour; }
+  bool handles_quads() const override { return true; }
 
  protected:
   Binding compute(const Mesh& mesh, const Control& rest, const BindOptions& options,
@@ -448,6 +451,7 @@ class HarmonicDeformer final : public Deformer {
     ho.grid = options.grid;
     ho.prune_threshold = options.prune_threshold;
     ho.threads = options.threads;
+    ho.polygons = rest.polygons;
     const HarmonicResult hr = harmonic_coordinates(mesh.V, rest.points, rest.faces, ho, progress);
     const auto t_store = Clock::now();
     Binding b;

@@ -8,7 +8,8 @@
 //     grid + 2 cells per axis;
 //  2. boundary conditions at the exact crossings of the segments joining
 //     neighbouring cell centres with cage triangles: the cage's linear values
-//     there (barycentric coordinates of the crossing);
+//     there (barycentric coordinates of the crossing; on a quad of
+//     options.polygons, bilinear ones, independent of the split diagonal);
 //  3. a 6-connected flood fill from the grid's corner over uncut segments
 //     marks the outside cells; the rest are the unknowns;
 //  4. per unknown, a Shortley-Weller-type stencil with the true distances:
@@ -55,6 +56,8 @@ struct HarmonicOptions {
   int max_iterations = 200;       // CG iterations per block of right-hand sides
   int threads = 0;                // 0: all cores
   double memory_budget = 0.0;     // bytes the bind may use; 0: harmonic_memory_budget()
+  MatrixX4i polygons;             // the cage's faces as drawn (Control::polygons, CF their fan
+                                  // triangles): quads get bilinear boundary values; empty: CF
   bool keep_raw = false;          // also return the solver's weights before pruning (HarmonicResult::raw)
 };
 

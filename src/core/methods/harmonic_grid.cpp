@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/control.hpp"
+#include "core/errors.hpp"
+#include "core/methods/quad_geometry.hpp"
+
 namespace cd::harmonic_detail {
 
 namespace {
@@ -192,6 +196,45 @@ std::vector<char> outside_cage(const MatrixX3d& X, const MatrixX3d& CV, const Ma
     outside[v] = (crossings % 2 == 0);
   }
   return outside;
+}
+
+std::vector<BoundaryValue> boundary_values(const std::vector<Cut>& cuts, const MatrixX3d& CV,
+                                           const MatrixX3i& CF, const MatrixX4i& polygons) {
+  // face_polygon[t]: the quad whose fan triangle t is, or -1.
+  std::vector<int> face_polygon(CF.rows(), -1);
+  if (polygons.rows() > 0) {
+    const MatrixX3i fan = triangulate_polygons(polygons);
+    if (fan.rows() != CF.rows() || fan != CF)
+      throw InvalidInput("the harmonic cage's triangles are not the fan triangles of its polygons.");
+    int t = 0;
+    for (int p = 0; p < polygons.rows(); ++p) {
+      const bool quad = polygons(p, 3) >= 0;
+      for (int k = 0; k < (quad ? 2 : 1); ++k) face_polygon[t++] = quad ? p : -1;
+    }
+  }
+  std::vector<BoundaryValue> out(cuts.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < static_cast<std::int64_t>(cuts.size()); ++k) {
+    const Cut& c = cuts[k];
+    BoundaryValue& b = out[k];
+    const int p = face_polygon[c.tri];
+    if (p < 0) {
+      b.v = {CF(c.tri, 0), CF(c.tri, 1), CF(c.tri, 2), -1};
+      b.w = {c.bary[0], c.bary[1], c.bary[2], 0.f};
+      continue;
+    }
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int q = 0; q < 3; ++q) x += static_cast<double>(c.bary[q]) * CV.row(CF(c.tri, q)).transpose();
+    Eigen::Vector3d corner[4];
+    for (int q = 0; q < 4; ++q) corner[q] = CV.row(polygons(p, q)).transpose();
+    const Eigen::Vector2d st = quad::invert_bilinear(corner, x);
+    const Eigen::Vector4d w = quad::bilinear_weights(st.x(), st.y());
+    for (int q = 0; q < 4; ++q) {
+      b.v[q] = polygons(p, q);
+      b.w[q] = static_cast<float>(w[q]);
+    }
+  }
+  return out;
 }
 
 }  // namespace cd::harmonic_detail

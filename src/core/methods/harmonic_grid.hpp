@@ -55,6 +55,25 @@ struct Cut {
 std::vector<Cut> grid_cuts(const MatrixX3d& CV, const MatrixX3i& CF, const GridLayout& grid,
                            Progress& progress);
 
+// The boundary value at a cut, as up to 4 cage vertices and their weights
+// (unused slots: vertex -1, weight 0).
+struct BoundaryValue {
+  std::array<int, 4> v;
+  std::array<float, 4> w;
+};
+
+// Per cut: the cage's interpolant at the crossing. On a triangle of CF, its
+// barycentric coordinates; on a triangle that is half of a quad of polygons
+// (#P by 4 as Control::polygons, CF its fan triangles in order; empty: CF is
+// all triangles), the quad's bilinear coordinates of the crossing (the
+// parameters of the nearest point of the bilinear patch), so the boundary
+// values do not depend on the diagonal a quad was split along, are linear
+// along its edges (matching the neighbouring faces) and are the trilinear
+// weights on the faces of a box. Throws InvalidInput when polygons and CF
+// disagree.
+std::vector<BoundaryValue> boundary_values(const std::vector<Cut>& cuts, const MatrixX3d& CV,
+                                           const MatrixX3i& CF, const MatrixX4i& polygons);
+
 // Per row of X (#X by 3): 1 when the point is outside the closed cage (an
 // even number of crossings of the ray from it towards +x, with the same
 // watertight test), 0 inside. Points on the cage fall on either side.
