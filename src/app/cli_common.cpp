@@ -1,8 +1,10 @@
 #include "app/cli_common.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -12,6 +14,8 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/mesh_io.hpp"
 #include "core/lattice.hpp"
+#include "core/memory_budget.hpp"
+#include "core/methods/harmonic.hpp"
 
 namespace cd::app {
 
@@ -58,6 +62,52 @@ double median_ms(int repeats, const std::function<void()>& f) {
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+namespace {
+
+Progress* g_interrupted = nullptr;
+struct sigaction g_old_int, g_old_term;
+
+// Async-signal-safe: Progress::cancel is a lock-free atomic store.
+extern "C" void cancel_on_signal(int) {
+  if (g_interrupted) g_interrupted->cancel();
+}
+
+}  // namespace
+
+InterruptCancels::InterruptCancels(Progress& progress) {
+  g_interrupted = &progress;
+  struct sigaction sa {};
+  sa.sa_handler = cancel_on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &g_old_int);
+  sigaction(SIGTERM, &sa, &g_old_term);
+}
+
+InterruptCancels::~InterruptCancels() {
+  sigaction(SIGINT, &g_old_int, nullptr);
+  sigaction(SIGTERM, &g_old_term, nullptr);
+  g_interrupted = nullptr;
+}
+
+std::string long_bind_note(const Deformer& method, const Mesh& mesh, const Control& rest,
+                           const BindOptions& options) {
+  if (method.name() != "harmonic" || rest.num_points() == 0) return "";
+  HarmonicOptions ho;
+  ho.grid = options.grid;
+  const HarmonicPlan plan = harmonic_plan(rest.points, mesh.num_vertices(), ho);
+  const double cells = double(plan.dims[0]) * plan.dims[1] * plan.dims[2];
+  // About 2e5 cells a second for setup and solve on this project's quiet
+  // 2-core machine (--grid 256 on a small cage: 76 s); more when it is busy.
+  const double seconds = cells / 2e5;
+  if (seconds < 10 && plan.bytes < 1e9) return "";
+  const std::string when = "about " + std::to_string(static_cast<int>(std::ceil(seconds / 10) * 10)) +
+                           " s on 2 quiet cores";
+  return "harmonic at --grid " + std::to_string(options.grid) + " solves on " +
+         std::to_string(plan.dims[0]) + "x" + std::to_string(plan.dims[1]) + "x" +
+         std::to_string(plan.dims[2]) + " cells and needs up to " + bytes_text(plan.bytes) +
+         " of memory (" + when + "); Ctrl+C cancels, a smaller --grid is faster.";
 }
 
 }  // namespace cd::app

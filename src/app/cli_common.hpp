@@ -8,6 +8,7 @@
 #include "core/control.hpp"
 #include "core/deformer.hpp"
 #include "core/mesh.hpp"
+#include "core/progress.hpp"
 
 namespace cd::app {
 
@@ -29,6 +30,23 @@ void check_output_folder(const std::string& path);
 
 // Median of the time of `repeats` calls to f, in milliseconds.
 double median_ms(int repeats, const std::function<void()>& f);
+
+// While alive, Ctrl+C (SIGINT) and SIGTERM cancel `progress` instead of
+// killing the process, so a long bind stops at its next check and the
+// command exits 130 ("cancelled") without writing anything. Not nestable.
+class InterruptCancels {
+ public:
+  explicit InterruptCancels(Progress& progress);
+  ~InterruptCancels();
+  InterruptCancels(const InterruptCancels&) = delete;
+  InterruptCancels& operator=(const InterruptCancels&) = delete;
+};
+
+// For a bind that will take long (today: harmonic on a fine grid), one
+// sentence for stderr saying what it will take and that Ctrl+C cancels;
+// empty otherwise.
+std::string long_bind_note(const Deformer& method, const Mesh& mesh, const Control& rest,
+                           const BindOptions& options);
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

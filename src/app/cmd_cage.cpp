@@ -41,7 +41,10 @@ int run_cage(const CageArgs& a) {
   options.offset = a.offset;
   options.resolution = a.resolution;
   Progress progress;
-  const AutoCage cage = make_auto_cage(mesh, options, progress);
+  const AutoCage cage = [&] {
+    const InterruptCancels interrupt(progress);
+    return make_auto_cage(mesh, options, progress);
+  }();
   const std::string header = "cagedeform automatic cage for " +
                              std::filesystem::path(a.mesh).filename().string() + ": " +
                              std::to_string(cage.V.rows()) + " vertices, offset " +

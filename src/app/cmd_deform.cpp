@@ -40,8 +40,13 @@ int run_deform(const DeformArgs& a) {
   options.grid = a.grid;
   options.basis = a.basis;
   Progress progress;
+  const std::string note = long_bind_note(*method, mesh, rest, options);
+  if (!note.empty()) std::cerr << "note: " << note << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const Binding binding = method->bind(mesh, rest, options, progress);
+  const Binding binding = [&] {
+    const InterruptCancels interrupt(progress);
+    return method->bind(mesh, rest, options, progress);
+  }();
   const double bind_total_s = seconds_since(t0);
 
   if (!binding.outside_note.empty()) std::cerr << "note: " << binding.outside_note << "\n";

@@ -54,7 +54,10 @@ int run_session(const SessionArgs& a) {
     throw InvalidInput(a.session + " has no keyframes; set keys in the editor or drop --frames.");
   Progress progress;
   const auto t0 = std::chrono::steady_clock::now();
-  ReplayResult r = replay_session(s, progress);
+  ReplayResult r = [&] {
+    const InterruptCancels interrupt(progress);
+    return replay_session(s, progress);
+  }();
   nlohmann::json stats;
   if (a.frames.empty()) {
     write_obj(a.out, r.mesh, r.P);

@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     return 2;
 #endif
   } catch (const cd::Cancelled&) {
-    std::cerr << "error: cancelled.\n";
+    std::cerr << "error: cancelled; nothing was written.\n";
     return 130;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory; use smaller inputs or a smaller --grid (see the README's "

@@ -48,7 +48,8 @@ double memory_budget() {
 std::string bytes_text(double bytes) {
   char buf[32];
   if (bytes >= 1e9) std::snprintf(buf, sizeof buf, "%.1f GB", bytes / 1e9);
-  else std::snprintf(buf, sizeof buf, "%.0f MB", bytes / 1e6 < 1 ? 1.0 : bytes / 1e6);
+  else if (bytes >= 1e6) std::snprintf(buf, sizeof buf, "%.0f MB", bytes / 1e6);
+  else std::snprintf(buf, sizeof buf, "%.0f kB", bytes / 1e3 < 1 ? 1.0 : bytes / 1e3);
   return buf;
 }
 

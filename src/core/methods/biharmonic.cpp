@@ -1,7 +1,6 @@
 #include "core/methods/biharmonic.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -13,6 +12,7 @@
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
+#include "core/memory_budget.hpp"
 #include "core/methods/biharmonic_kernel.hpp"
 
 namespace cd {
@@ -188,12 +188,6 @@ void biharmonic_rows(const MatrixX3d& Xp, const MatrixX3d& CV, const MatrixX3i& 
   progress.check();
 }
 
-double memory_budget_bytes() {
-  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
-  const double page = static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  return pages > 0 && page > 0 ? 0.6 * pages * page : 4e9;
-}
-
 class BiharmonicDeformer final : public Deformer {
  public:
   explicit BiharmonicDeformer(bool exact) : exact_(exact) {}
@@ -221,12 +215,10 @@ class BiharmonicDeformer final : public Deformer {
     check_cage(rest, name());
     const int nv = mesh.num_vertices(), nc = rest.num_points(), nt = rest.num_faces();
     const double bytes = 4.0 * nv * (static_cast<double>(nc) + nt) + 8.0 * 4 * (nc + nt) * (nc + nt);
-    if (bytes > memory_budget_bytes())
-      throw SolverError("biharmonic coordinates for " + std::to_string(nv) +
-                        " vertices and a cage of " + std::to_string(nc) + " vertices and " +
-                        std::to_string(nt) + " faces need " +
-                        std::to_string(static_cast<long long>(bytes / 1e6)) +
-                        " MB, more than this machine allows; use a coarser cage.");
+    require_memory(bytes,
+                   "biharmonic coordinates for " + std::to_string(nv) + " vertices and a cage of " +
+                       std::to_string(nc) + " vertices and " + std::to_string(nt) + " faces",
+                   "use a coarser cage or a decimated mesh");
     const auto t0 = std::chrono::steady_clock::now();
     progress.set_stage("biharmonic: cage constraints");
     const Eigen::MatrixXd X = biharmonic_cage_matrix(rest.points, rest.faces, progress);

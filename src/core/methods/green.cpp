@@ -2,7 +2,6 @@
 
 #include <omp.h>
 #include <Eigen/Geometry>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -11,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
+#include "core/memory_budget.hpp"
 
 // Vector variants from glibc's libmvec, so the triangle loop of green_point_simd
 // vectorises (GCC calls _ZGV*_log / _ZGV*_atan2 per group of SIMD lanes).
@@ -29,11 +29,6 @@ using V3 = Eigen::Vector3d;
 constexpr double kInv4Pi = 0.25 / M_PI;
 constexpr double kSliver = 1e-12;  // |e x d| / (|e| (|d| + |g|)) below: a degenerate triangle
 
-double memory_budget_bytes() {
-  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
-  const double page = static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  return pages > 0 && page > 0 ? 0.6 * pages * page : 4e9;
-}
 
 // (1 + C) / (1 - C) = cot^2(theta / 2) for S = sin(theta) >= 0, C = cos(theta),
 // without the cancellation of 1 - C near theta = 0 (or 1 + C near pi).
@@ -481,11 +476,10 @@ class GreenDeformer final : public Deformer {
     check_cage(rest);
     const int nv = mesh.num_vertices(), nc = rest.num_points(), nt = rest.num_faces();
     const double bytes = 4.0 * nv * (static_cast<double>(nc) + nt);
-    if (bytes > memory_budget_bytes())
-      throw SolverError("Green coordinates for " + std::to_string(nv) + " vertices and a cage of " +
-                        std::to_string(nc) + " vertices and " + std::to_string(nt) +
-                        " faces need " + std::to_string(static_cast<long long>(bytes / 1e6)) +
-                        " MB, more than this machine allows; use a coarser cage.");
+    require_memory(bytes,
+                   "Green coordinates for " + std::to_string(nv) + " vertices and a cage of " +
+                       std::to_string(nc) + " vertices and " + std::to_string(nt) + " faces",
+                   "use a coarser cage or a decimated mesh");
     Binding b;
     // Written once, in float, by the thread that computes each row.
     b.dense.resize(nv, nc);

@@ -1,7 +1,6 @@
 #include "core/methods/harmonic.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -11,6 +10,7 @@
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
+#include "core/memory_budget.hpp"
 #include "core/methods/harmonic_grid.hpp"
 #include "core/methods/harmonic_multigrid.hpp"
 
@@ -21,12 +21,6 @@ namespace {
 using harmonic_detail::Cut;
 using harmonic_detail::K;
 using Clock = std::chrono::steady_clock;
-
-double budget_bytes() {
-  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
-  const double page = static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  return pages > 0 && page > 0 ? 0.6 * pages * page : 4e9;
-}
 
 constexpr std::uint8_t kExterior = 0x40;  // cell flag beside the 6 cut-direction bits
 constexpr std::uint8_t kTouched = 0x80;   // an outside cell some point interpolates from
@@ -47,12 +41,35 @@ struct Term {
 
 }  // namespace
 
-double harmonic_memory_budget() { return budget_bytes(); }
+double harmonic_memory_budget() { return memory_budget(); }
 
 std::string harmonic_outside_note(int outside, int total) {
   if (outside == 0) return "All " + std::to_string(total) + " mesh vertices lie inside the cage.";
   return std::to_string(outside) + " of " + std::to_string(total) +
          " mesh vertices lie outside the cage: " + std::string(kHarmonicOutsideBehaviour) + ".";
+}
+
+HarmonicPlan harmonic_plan(const MatrixX3d& CV, int nx, const HarmonicOptions& options) {
+  const Box box = bounding_box(CV);
+  const harmonic_detail::GridLayout grid =
+      harmonic_detail::blender_layout(box.min, box.max, std::clamp(options.grid, 8, 256));
+  const int nc = static_cast<int>(CV.rows());
+  const double ncells = static_cast<double>(grid.cells());
+  // Upper bound: every cell an unknown or a continued outside cell. Per
+  // cell: flags, unknown index, flood-fill stack. Per unknown and level (8/7
+  // over the levels): 6 neighbours, parent, child, cell index, diagonal and
+  // Jacobi weight. Per thread solving a block: the K-wide float vectors of
+  // the finest level, 4 on each coarser one and the continuation. Per mesh
+  // vertex: a dense float row of #C during the bind, 8 references, and the
+  // sparse result (double value + index).
+  const int solve_threads = std::min(options.threads > 0 ? options.threads : omp_get_max_threads(),
+                                     std::max(1, (nc + K - 1) / K));
+  const double per_unknown =
+      (9 * 4.0 + 8.0) * 8 / 7 + solve_threads * (harmonic_detail::kFineVectors + 1 + 4.0 / 7) * K * 4.0;
+  HarmonicPlan plan;
+  plan.dims = grid.dims;
+  plan.bytes = ncells * (1 + 4 + 8 + per_unknown) + nx * (nc * (4.0 + 12.0) + 8 * 8.0);
+  return plan;
 }
 
 HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF,
@@ -81,27 +98,13 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   res.cell = h;
   const std::int64_t ncells = grid.cells();
 
-  // Memory estimate (upper bound: every cell an unknown or a continued
-  // outside cell). Per cell: flags, unknown index, flood-fill stack. Per
-  // unknown and level (8/7 over the levels): 6 neighbours, parent, child,
-  // cell index, diagonal and Jacobi weight. Per thread solving a block: the
-  // K-wide float vectors of the finest level, 4 on each coarser one and the
-  // continuation. Per mesh vertex: a dense float row of #C during the bind,
-  // 8 references, and the sparse result (double value + index).
-  const int solve_threads = std::min(options.threads > 0 ? options.threads : omp_get_max_threads(),
-                                     std::max(1, (nc + K - 1) / K));
-  const double per_unknown =
-      (9 * 4.0 + 8.0) * 8 / 7 + solve_threads * (harmonic_detail::kFineVectors + 1 + 4.0 / 7) * K * 4.0;
-  res.estimated_bytes =
-      ncells * (1 + 4 + 8 + per_unknown) + nx * (nc * (4.0 + 12.0) + 8 * 8.0);
-  const double budget = options.memory_budget > 0 ? options.memory_budget : budget_bytes();
+  res.estimated_bytes = harmonic_plan(CV, nx, options).bytes;
+  const double budget = options.memory_budget > 0 ? options.memory_budget : memory_budget();
   if (res.estimated_bytes > budget)
     throw SolverError("harmonic coordinates at --grid " + std::to_string(options.grid) + " (" +
                       std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
-                      std::to_string(d[2]) + " cells) need about " +
-                      std::to_string(static_cast<long long>(res.estimated_bytes / 1e6)) +
-                      " MB but only " + std::to_string(static_cast<long long>(budget / 1e6)) +
-                      " MB may be used; use a smaller --grid.");
+                      std::to_string(d[2]) + " cells) need about " + bytes_text(res.estimated_bytes) +
+                      " but only " + bytes_text(budget) + " may be used; use a smaller --grid.");
   progress.set_stage("finding where the grid crosses the cage");
   progress.set(0.0);
 

@@ -40,6 +40,7 @@
 // cell count where the factorisation's fill grows like n^(4/3) and its time
 // like n^2 (out of reach at 128^3). The solve is memory-bound: K = 16 columns
 // per cell make each stencil access one 64-byte line.
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -99,6 +100,15 @@ struct HarmonicResult {
 // the result carries a warning), or Cancelled through progress.
 HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF,
                                     const HarmonicOptions& options, Progress& progress);
+
+// The grid a harmonic bind of nx points in the cage CV (#C by 3, non-empty
+// extent) will solve on and the memory it will need at most: the estimate
+// harmonic_coordinates checks against the budget before allocating.
+struct HarmonicPlan {
+  std::array<int, 3> dims{};
+  double bytes = 0.0;
+};
+HarmonicPlan harmonic_plan(const MatrixX3d& CV, int nx, const HarmonicOptions& options);
 
 // What harmonic does with mesh vertices outside the cage, as the end of a
 // sentence "N vertices lie outside the cage: ..." (Deformer::outside_behaviour).

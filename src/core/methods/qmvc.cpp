@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
+#include "core/memory_budget.hpp"
 #include "core/methods/quad_geometry.hpp"
 
 // Vector variants of atan2 from glibc's libmvec, so the polygon loops below
@@ -566,6 +567,8 @@ class QmvcDeformer final : public Deformer {
       throw InvalidInput("quad mean value coordinates need a closed cage, not a lattice.");
     progress.set_stage("quad mean value coordinates");
     const int nc = rest.num_points();
+    require_dense_weights(mesh.num_vertices(), nc, "quad mean value coordinates",
+                          "use a coarser cage or a decimated mesh");
     Binding b;
     b.dense.resize(mesh.num_vertices(), nc);
     advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());

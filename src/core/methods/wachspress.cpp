@@ -16,6 +16,7 @@
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
+#include "core/memory_budget.hpp"
 
 namespace cd {
 
@@ -478,6 +479,8 @@ class WachspressDeformer final : public Deformer {
     progress.set_stage("Wachspress coordinates");
     const Prepared S = prepare(rest.points, rest.faces);
     const int nc = rest.num_points();
+    require_dense_weights(mesh.num_vertices(), nc, "Wachspress coordinates",
+                          "use a coarser cage or a decimated mesh");
     Binding b;
     b.dense.resize(mesh.num_vertices(), nc);
     advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());
