@@ -81,8 +81,12 @@ InterruptCancels::InterruptCancels(Progress& progress) {
   struct sigaction sa {};
   sa.sa_handler = cancel_on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &g_old_int);
-  sigaction(SIGTERM, &sa, &g_old_term);
+  // A signal the parent set to be ignored (SIGINT of a background job, nohup)
+  // stays ignored.
+  sigaction(SIGINT, nullptr, &g_old_int);
+  sigaction(SIGTERM, nullptr, &g_old_term);
+  if (g_old_int.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, nullptr);
+  if (g_old_term.sa_handler != SIG_IGN) sigaction(SIGTERM, &sa, nullptr);
 }
 
 InterruptCancels::~InterruptCancels() {

@@ -33,7 +33,8 @@ double median_ms(int repeats, const std::function<void()>& f);
 
 // While alive, Ctrl+C (SIGINT) and SIGTERM cancel `progress` instead of
 // killing the process, so a long bind stops at its next check and the
-// command exits 130 ("cancelled") without writing anything. Not nestable.
+// command exits 130 ("cancelled") without writing anything. A signal that
+// was ignored when the process started stays ignored. Not nestable.
 class InterruptCancels {
  public:
   explicit InterruptCancels(Progress& progress);

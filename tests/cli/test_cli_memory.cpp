@@ -57,8 +57,8 @@ TEST(CliMemory, EveryMethodRefusesABindOverTheBudgetBeforeAllocating) {
 }
 
 // A bind that will take long says so before it starts (grid, memory, time,
-// how to stop it), and Ctrl+C stops it: exit 130, one sentence, no output.
-TEST(CliMemory, AFineHarmonicGridIsAnnouncedAndCtrlCCancelsIt) {
+// how to stop it), and Ctrl+C or SIGTERM stops it: exit 130, one sentence, no output.
+TEST(CliMemory, AFineHarmonicGridIsAnnouncedAndASignalCancelsIt) {
   const std::string dir = test::temp_dir("cli_cancel");
   const std::string cage = dir + "/box.obj", mesh = dir + "/tri.obj", out = dir + "/out.obj";
   {
@@ -69,10 +69,11 @@ TEST(CliMemory, AFineHarmonicGridIsAnnouncedAndCtrlCCancelsIt) {
     m << "v 0.5 0.5 0.5\nv 0.6 0.5 0.5\nv 0.5 0.6 0.5\nf 1 2 3\n";
   }
   const std::string err = dir + "/.e";
-  // Interrupt 3 s into the bind (a 130^3 grid takes 10-30 s on 2 cores).
+  // Stop it 3 s into the bind (SIGTERM: a background job ignores SIGINT; Ctrl+C in a
+  // terminal takes the same path) (a 130^3 grid takes 10-30 s on 2 cores).
   const std::string cmd = "cd " + dir + " && { " + CAGEDEFORM_BIN + " deform --mesh " + mesh +
                           " --cage " + cage + " --method harmonic --grid 128 -o " + out + " 2>" +
-                          err + " </dev/null & pid=$!; sleep 3; kill -INT $pid; wait $pid; }";
+                          err + " </dev/null & pid=$!; sleep 3; kill -TERM $pid; wait $pid; }";
   const auto t0 = std::chrono::steady_clock::now();
   const int status = std::system(("bash -c '" + cmd + "'").c_str());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
