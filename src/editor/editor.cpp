@@ -505,7 +505,11 @@ void App::handle_shortcuts() {
       switch (k.key) {
         case GLFW_KEY_Z: shift ? redo() : undo(); break;
         case GLFW_KEY_Y: redo(); break;
-        case GLFW_KEY_E: open_browser(shift ? FilePurpose::ExportWeights : FilePurpose::ExportObj); break;
+        case GLFW_KEY_E:
+          open_browser(alt     ? FilePurpose::ExportPosedControl
+                       : shift ? FilePurpose::ExportWeights
+                               : FilePurpose::ExportObj);
+          break;
         // Ctrl+S and Ctrl+O (sessions) are taken by workflow_shortcut above.
         case GLFW_KEY_O: open_browser(FilePurpose::OpenCage); break;
         case GLFW_KEY_B: request_bind(); break;

@@ -64,7 +64,7 @@ void App::draw_menu() {
     ImGui::Separator();
     if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, scene_.mesh != nullptr))
       open_browser(FilePurpose::ExportObj);
-    if (ImGui::MenuItem("Export posed cage or lattice...", nullptr, false, active().valid()))
+    if (ImGui::MenuItem("Export posed cage or lattice...", "Ctrl+Alt+E", false, active().valid()))
       open_browser(FilePurpose::ExportPosedControl);
     if (ImGui::MenuItem("Export weights (.npy)...", "Ctrl+Shift+E", false, scene_.binding != nullptr))
       open_browser(FilePurpose::ExportWeights);
