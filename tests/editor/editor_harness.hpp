@@ -172,4 +172,35 @@ inline void drag(int x0, int y0, int x1, int y1) {
   std::this_thread::sleep_for(300ms);
 }
 
+// A fresh working folder for one test, with a config that opens a window
+// fitting the 1280x800 Xvfb screen (timeline included).
+inline fs::path window_workdir(const std::string& prefix, const std::string& name) {
+  fs::path d = fs::temp_directory_path() / (prefix + "_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d / "config" / "cagedeform");
+  std::ofstream(d / "config" / "cagedeform" / "editor.json") << R"({"window_width": 1240, "window_height": 760})";
+  return d;
+}
+
+// Clicks control point i where state s projects it and waits until it is
+// the selection; returns that state.
+inline json click_control_point(Editor& ed, const json& s, int i) {
+  const auto scr = vec(s["control"]["screen"]);
+  auto [cx, cy] = ed.screen(s, scr[3 * i], scr[3 * i + 1]);
+  xdo("mousemove " + std::to_string(cx) + " " + std::to_string(cy));
+  std::this_thread::sleep_for(300ms);
+  xdo("click 1");
+  return ed.wait_for([&](const json& t) { return t["control"]["selected"] == json::array({i}); }, 10s,
+                     "the clicked vertex selected");
+}
+
+// Drags the gizmo's arrow `axis` (0 x, 1 y, 2 z) of state s by px pixels
+// along its direction on screen.
+inline void drag_gizmo_arrow(Editor& ed, const json& s, int axis, double px) {
+  const auto c = vec(s["gizmo"]["centre"]), tip = vec(s["gizmo"]["tips"][axis]);
+  const double dx = tip[0] - c[0], dy = tip[1] - c[1], len = std::hypot(dx, dy);
+  auto [gx, gy] = ed.screen(s, c[0] + 0.7 * dx, c[1] + 0.7 * dy);
+  drag(gx, gy, int(std::lround(gx + px * dx / len)), int(std::lround(gy + px * dy / len)));
+}
+
 }  // namespace cd::editor_test

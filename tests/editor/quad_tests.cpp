@@ -21,13 +21,6 @@ using namespace cd::editor_test;
 
 namespace {
 
-fs::path make_workdir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("cagedeform_quads_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d / "config" / "cagedeform");
-  std::ofstream(d / "config" / "cagedeform" / "editor.json") << R"({"window_width": 1240, "window_height": 760})";
-  return d;
-}
 
 struct QuadCage {
   std::vector<Eigen::Vector3d> v;
@@ -109,7 +102,7 @@ QuadCage cage_around_default_mesh() {
 // cage-coloured, pixels along both of its diagonals (away from every edge)
 // are not.
 TEST(Quads, DrawnWithoutDiagonals) {
-  const fs::path dir = make_workdir("shot");
+  const fs::path dir = window_workdir("cagedeform_quads", "shot");
   const QuadCage cage = cage_around_default_mesh();
   const std::string cage_path = write_cage(dir / "quads.obj", cage);
   const std::string png = (dir / "shot.png").string();
@@ -180,7 +173,7 @@ TEST(Quads, DrawnWithoutDiagonals) {
 // Drag a vertex of the quad cage, export the posed cage: the OBJ holds the
 // editor's posed points and the file's own `f` lines (quads stay quads).
 TEST(Quads, ExportPosedCageKeepsTheFaces) {
-  const fs::path dir = make_workdir("export");
+  const fs::path dir = window_workdir("cagedeform_quads", "export");
   const QuadCage cage = cage_around_default_mesh();
   const std::string cage_path = write_cage(dir / "quads.obj", cage);
   Editor ed(dir, {std::string(CAGEDEFORM_SOURCE_DIR) + "/assets/default_mesh.obj", cage_path});
@@ -189,17 +182,8 @@ TEST(Quads, ExportPosedCageKeepsTheFaces) {
   const json s0 = ed.state();
   const int i = isolated_point(s0);
   ASSERT_GE(i, 0);
-  const auto scr = vec(s0["control"]["screen"]);
-  auto [cx, cy] = ed.screen(s0, scr[3 * i], scr[3 * i + 1]);
-  xdo("mousemove " + std::to_string(cx) + " " + std::to_string(cy));
-  std::this_thread::sleep_for(250ms);
-  xdo("click 1");
-  const json s1 = ed.wait_for([&](const json& s) { return s["control"]["selected"] == json::array({i}); }, 10s,
-                              "the clicked vertex selected");
-  const auto c = vec(s1["gizmo"]["centre"]), tip = vec(s1["gizmo"]["tips"][0]);
-  const double dx = tip[0] - c[0], dy = tip[1] - c[1], len = std::hypot(dx, dy);
-  auto [gx, gy] = ed.screen(s1, c[0] + 0.7 * dx, c[1] + 0.7 * dy);
-  drag(gx, gy, int(std::lround(gx + 80 * dx / len)), int(std::lround(gy + 80 * dy / len)));
+  const json s1 = click_control_point(ed, s0, i);
+  drag_gizmo_arrow(ed, s1, 0, 80);
   const json s2 = ed.wait_for([](const json& s) { return s.value("undo_steps", 0) == 1; }, 10s, "the drag landed");
   const auto posed = vec(s2["control"]["points"]);
   EXPECT_GT(std::abs(posed[3 * i] - cage.v[i].x()), 1e-3) << "the dragged vertex moved along x";
