@@ -90,23 +90,6 @@ bool is_lattice_file(const std::string& path) {
   return false;
 }
 
-// Area-weighted smooth normals in float (#V by 3).
-void compute_normals(const MatrixX3f& P, const MatrixX3i& F, MatrixX3f& N) {
-  N.setZero(P.rows(), 3);
-  for (int f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
-    const Eigen::Vector3f pa = P.row(a), pb = P.row(b), pc = P.row(c);
-    const Eigen::Vector3f n = (pb - pa).cross(pc - pa);
-    N.row(a) += n;
-    N.row(b) += n;
-    N.row(c) += n;
-  }
-  for (int v = 0; v < N.rows(); ++v) {
-    const float l = N.row(v).norm();
-    if (l > 0) N.row(v) /= l;
-  }
-}
-
 }  // namespace
 
 App::App(LaunchOptions options) : options_(std::move(options)) {}
@@ -117,6 +100,7 @@ App::~App() {
 
 void App::notify(std::string text, bool warning) {
   ui_.toasts.push_back({std::move(text), glfwGetTime() + (warning ? 8.0 : 4.0), warning});
+  redraw_frames_ = std::max(redraw_frames_, 2);
 }
 
 void App::error(std::string text) {
@@ -207,6 +191,29 @@ void App::open_cage(const std::string& path) {
   config_.add_recent(path);
 }
 
+void App::open_any(const std::string& path) {
+  if (fs::path(path).extension() == ".json") act("Open", [&] { open_session(path, false); });
+  else if (!scene_.mesh) act("Open", [&] { open_files(path, ""); });
+  else ui_.dropped_path = path;
+}
+
+void App::open_pose(const std::string& path) {
+  if (!has_editable_control()) throw InvalidInput("open a cage or a lattice before a pose of it (" + path + ").");
+  auto& c = active();
+  const MatrixX3d V = read_mesh(path).V;
+  if (V.rows() != c.size())
+    throw InvalidInput(path + " has " + std::to_string(V.rows()) + " vertices but the " +
+                       (c.rest->is_lattice() ? "lattice" : "cage") + " has " + std::to_string(c.size()) +
+                       "; a pose is the same cage or lattice with its points moved.");
+  const MatrixX3d before = c.posed;
+  c.posed = V;
+  push_edit(before, "Load pose");
+  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
+         fs::path(path).filename().string());
+  config_.add_recent(path);
+}
+
 void App::install_loaded(LoadedScene& loaded) {
   if (ask_before_replacing(loaded)) return;  // unsaved changes: the user decides first
   for (const auto& w : loaded.warnings) notify(w, true);
@@ -218,7 +225,7 @@ void App::install_loaded(LoadedScene& loaded) {
     scene_.mesh = loaded.mesh;
     scene_.mesh_name = fs::path(loaded.mesh->path).filename().string();
     scene_.deformed = loaded.mesh->V.cast<float>();
-    compute_normals(scene_.deformed, loaded.mesh->F, scene_.normals);
+    update_normals();
     mesh_topology_dirty_ = mesh_positions_dirty_ = true;
     const Box b = bounding_box(loaded.mesh->V);
     const double radius = 0.5 * b.diagonal();
@@ -247,10 +254,10 @@ void App::install_loaded(LoadedScene& loaded) {
       }
     }
   } else if (loaded.mesh) {
-    // no cage: offer one at once, starting with a bounding lattice on screen
+    // no cage: offer one at once; the method stays as it is until the user
+    // picks (a lattice at once only when FFD is the method asked for)
     ui_.prompt_no_cage = true;
-    make_lattice(false);
-    ui_.mode = Mode::Ffd;
+    if (ui_.mode == Mode::Ffd) make_lattice(false);
   }
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -267,6 +274,9 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   C.selected.assign(C.size(), 0);
   C.version++;
   C.source = std::move(source);
+  // edits of the old cage no longer apply
+  std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Cage; });
+  std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Cage; });
   control_topology_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -323,14 +333,15 @@ void App::set_mode(Mode m) {
 void App::cancel_bind() { binder_.cancel(); }
 
 void App::request_bind() {
-  if (ui_.mode == Mode::VectorField) {
-    cancel_bind();
-    return;
-  }
-  const Deformer* d = find_deformer(mode_info(ui_.mode).method);
+  // in vector-field mode: the control under the strokes, unless its binding
+  // is already there (the strokes then start from its pose)
+  const bool vf = ui_.mode == Mode::VectorField;
+  const Mode m = vf ? vf_under_ : ui_.mode;
+  if (vf && (m == Mode::VectorField || binding_fits(active(), active_which()))) return;
+  const Deformer* d = find_deformer(mode_info(m).method);
   if (!d) {
     cancel_bind();
-    notify(std::string(mode_info(ui_.mode).label) + " is not available in this build yet.", true);
+    notify(std::string(mode_info(m).label) + " is not available in this build yet.", true);
     return;
   }
   const ControlState& c = active();
@@ -338,12 +349,15 @@ void App::request_bind() {
   BindOptions opt;
   opt.grid = ui_.grid;
   opt.basis = ui_.basis == 0 ? "bernstein" : "bspline";
-  // leave a core to the UI thread
-  opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  // every core: the worker runs at the lowest priority, so the UI thread
+  // (and the GL driver's threads) still get the CPU the moment they need it,
+  // and the loop sleeps while nothing changes
+  opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   auto mesh = scene_.mesh;
   auto rest = c.rest;
   bind_which_ = active_which();
   bind_version_ = c.version;
+  bind_grid_ = m == Mode::Harmonic ? opt.grid : 0;
   bind_method_ = d->name();
   last_bind_error_.clear();
   binder_.start([d, mesh, rest, opt](Progress& p) {
@@ -396,6 +410,7 @@ void App::poll_tasks() {
       scene_.binding_which = bind_which_;
       scene_.binding_version = bind_version_;
       scene_.last_bind_seconds = r->seconds;
+      scene_.binding_grid = bind_grid_;
       deform_dirty_ = true;
       mesh_colors_dirty_ = true;
       state_dirty_ = true;
@@ -433,7 +448,7 @@ void App::update_deformation() {
         !wf_.playing)
       start_layering();
     const double t1 = glfwGetTime();
-    compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
+    update_normals();
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;
   } catch (const std::exception& e) {
     error(e.what());
@@ -441,6 +456,14 @@ void App::update_deformation() {
   ui_.deform_ms = (glfwGetTime() - t0) * 1000.0;
   mesh_positions_dirty_ = true;
   state_dirty_ = true;
+}
+
+void App::update_normals() {
+  if (normals_mesh_ != scene_.mesh) {
+    normals_.set_topology(scene_.mesh->F, scene_.mesh->num_vertices());
+    normals_mesh_ = scene_.mesh;
+  }
+  normals_.compute(scene_.deformed, scene_.normals);
 }
 
 void App::start_layering() {
@@ -468,7 +491,7 @@ void App::poll_layering() {
       r->value->rows() != scene_.mesh->num_vertices())
     return;
   scene_.deformed = r->value->cast<float>();
-  compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
+  update_normals();
   deformed_layered_ = true;
   mesh_positions_dirty_ = state_dirty_ = true;
 }
@@ -480,12 +503,12 @@ void App::upload() {
     ++upload_count_;
     mesh_topology_dirty_ = false;
     mesh_positions_dirty_ = true;
+    mesh_colors_dirty_ = true;  // a new vertex count starts grey
   }
   if (mesh_positions_dirty_ && scene_.mesh) {
     renderer_->set_mesh_positions(scene_.deformed, scene_.normals);
     ++upload_count_;
     mesh_positions_dirty_ = false;
-    mesh_colors_dirty_ = true;
   }
   if (mesh_colors_dirty_ && ui_.weight_view && scene_.mesh) {
     mesh_colors_dirty_ = false;
@@ -556,8 +579,10 @@ void App::upload() {
 
 // ------------------------------------------------------------------ editing
 
-ControlState& App::active() { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
-const ControlState& App::active() const { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
+// In vector-field mode, the control under the strokes (the lattice when they
+// sit on an FFD pose), so the base the strokes start from is that pose.
+ControlState& App::active() { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
+const ControlState& App::active() const { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
 
 bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
 
@@ -622,9 +647,29 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
 void App::push_edit(const MatrixX3d& before, std::string label) {
   auto& c = active();
   if (before.rows() == c.posed.rows() && before == c.posed) return;
-  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
-  while (undo_.size() > 1000) undo_.pop_front();
+  push_history({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
+}
+
+std::size_t Edit::bytes() const {
+  std::size_t b = sizeof(Edit) + label.size() + std::size_t(before.size() + after.size()) * sizeof(double);
+  for (const auto* s : {strokes_before.get(), strokes_after.get()})
+    if (s)
+      for (const VfStroke& k : *s) b += sizeof(VfStroke) + k.steps.size() * sizeof(VfStep);
+  for (const auto* t : {track_before.get(), track_after.get()})
+    if (t) b += sizeof(KeyframeTrack) + t->keys().size() * (sizeof(Keyframe) + std::size_t(t->num_points()) * 3 * sizeof(double));
+  return b;
+}
+
+void App::push_history(Edit e) {
+  undo_.push_back(std::move(e));
   redo_.clear();
+  // one cap for every kind of edit, in bytes; the newest edit always stays
+  std::size_t total = 0;
+  for (const Edit& x : undo_) total += x.bytes();
+  while (undo_.size() > 1 && total > kHistoryBytes) {
+    total -= undo_.front().bytes();
+    undo_.pop_front();
+  }
   state_dirty_ = true;
 }
 
@@ -755,6 +800,9 @@ void App::open_browser(FilePurpose p) {
   switch (p) {
     case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
     case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenPose:
+      browser_.show("Open a pose: the cage or lattice in use, moved (OBJ)", p, false, folder, "", meshes);
+      break;
     case FilePurpose::ExportObj:
       browser_.show("Export the deformed mesh as OBJ", p, true, folder, stem + "_deformed.obj", {".obj"});
       break;
@@ -779,6 +827,7 @@ void App::on_browser_chosen(FilePurpose p, const std::string& path) {
     switch (p) {
       case FilePurpose::OpenMesh: open_files(path, ""); break;
       case FilePurpose::OpenCage: open_cage(path); break;
+      case FilePurpose::OpenPose: open_pose(path); break;
       case FilePurpose::ExportObj: export_obj(path); break;
       case FilePurpose::ExportWeights: export_weights(path); break;
       case FilePurpose::ExportPosedControl: export_posed_control(path); break;

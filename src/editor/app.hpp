@@ -27,6 +27,8 @@
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
+#include "editor/mesh_normals.hpp"
+#include "editor/modal_transform.hpp"
 #include "editor/renderer.hpp"
 #include "editor/task.hpp"
 
@@ -69,7 +71,10 @@ struct Edit {
   std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
   // Keys edits: the keyframe track before and after.
   std::shared_ptr<const KeyframeTrack> track_before, track_after;
+  std::size_t bytes() const;  // what it holds in memory, roughly (for the history's cap)
 };
+// The undo history's one cap: the oldest edits go once the history holds more.
+inline constexpr std::size_t kHistoryBytes = std::size_t(512) << 20;
 
 struct Scene {
   std::shared_ptr<const Mesh> mesh;
@@ -78,6 +83,7 @@ struct Scene {
   std::shared_ptr<const Binding> binding;
   Which binding_which = Which::Cage;
   std::uint64_t binding_version = 0;
+  int binding_grid = 0;  // harmonic: the grid it was bound on (0: another method)
   MatrixX3f deformed, normals;  // #V by 3, what is drawn and exported
   double last_bind_seconds = 0.0;
   std::string mesh_name;
@@ -116,6 +122,11 @@ struct VfUi {
   double last_step_ms = 0.0;
 };
 
+// Where the last frame's time went, in milliseconds (the status bar).
+struct FrameTimes {
+  double ui_ms = 0, deform_ms = 0, upload_ms = 0, scene_ms = 0, imgui_ms = 0, swap_ms = 0;
+};
+
 // Everything the panels and the viewport input read and write.
 struct UiState {
   Mode mode = Mode::Mvc;
@@ -131,6 +142,7 @@ struct UiState {
   int falloff = 0;           // Falloff::Smooth, Cosine, Linear
   bool mirror = false;
   int mirror_axis = 0;
+  float grid_field[2] = {0, 0};  // centre of the harmonic grid slider (window pixels; tests)
   float rotate_deg[3] = {0, 0, 0};
   float scale[3] = {1, 1, 1};
 
@@ -159,6 +171,7 @@ struct UiState {
 
   // measurements for the status bar
   double fps = 0.0, frame_ms = 0.0, work_ms = 0.0, deform_ms = 0.0, normals_ms = 0.0;
+  FrameTimes times;  // the last frame that ran
   float panel_width = 330.0f;
   Viewport viewport;
   float ui_scale = 1.0f;
@@ -254,6 +267,12 @@ class App {
   void act(const char* what, const std::function<void()>& f);
   void open_files(const std::string& mesh_path, const std::string& cage_path);
   void open_cage(const std::string& path);
+  // A recent or dropped file: a session opens as one; otherwise a mesh when
+  // none is open, else the user says mesh, cage or pose.
+  void open_any(const std::string& path);
+  // An OBJ of the control in use, moved (same vertex count): its points
+  // become the pose, as one edit.
+  void open_pose(const std::string& path);
   void install_loaded(LoadedScene& loaded);
   void set_cage(std::shared_ptr<const Control> cage, std::string source);
   void make_box_cage_action();
@@ -284,6 +303,7 @@ class App {
   void selection_changed();
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
   void push_edit(const MatrixX3d& before, std::string label);
+  void push_history(Edit e);  // onto the undo history (redo cleared, the cap kept)
   void undo();
   void redo();
   void frame_selection(bool all);
@@ -318,13 +338,27 @@ class App {
   Task<MatrixX3d> layer_task_;
   std::uint64_t layer_gen_ = 0;
   bool deformed_layered_ = false;  // scene_.deformed includes the strokes
+  // Blender's G/R/S (modal_input.cpp)
+  bool modal_begin(int glfw_key);     // false when nothing is selected
+  bool modal_key(const KeyEvent& k);  // true while a modal transform takes the keys
+  void modal_update();                // each frame: follow the mouse, draw the header
+  void modal_end(bool confirm);
+  // The panel's rotate and scale fields show T's rotation (Euler, degrees,
+  // Rz Ry Rx) and scale, so "Apply rotate + scale" repeats the last one.
+  void show_in_fields(const GizmoTransform& T);
+  ModalTransform modal_;
+  bool modal_dirty_ = false;
   void start_layering();
+  void update_normals();  // scene_.normals from scene_.deformed
+  VertexNormals normals_;
+  std::shared_ptr<const Mesh> normals_mesh_;  // the mesh normals_ has the topology of
   void poll_layering();
   Task<LoadedScene> loader_;
   std::string loader_label_;
   // what the running bind job was asked for
   Which bind_which_ = Which::Cage;
   std::uint64_t bind_version_ = 0;
+  int bind_grid_ = 0;
   std::string bind_method_;
   std::string last_bind_error_;
   std::vector<KeyEvent> keys_;
@@ -358,6 +392,10 @@ class App {
   int exit_code_ = 0;
   std::FILE* frame_log_ = nullptr;
   long frame_index_ = 0;
+  double last_state_write_ = 0.0;
+  double full_scene_ms_ = 0.0;  // the last full-resolution scene's draw and present
+  int redraw_frames_ = 0;                       // frames still to draw after a change without input
+  long idle_waits_ = 0, busy_frames_ = 0;       // frames that slept on events / ran back to back
   double last_activity_ = 0.0, last_frame_start_ = 0.0;
   float weight_min_ = 0.0f, weight_max_ = 0.0f;
   std::string shader_dir_;

@@ -20,10 +20,26 @@ glm::dmat4 Camera::projection(double aspect) const {
   const double r = std::max(scene_radius, 1e-9);
   const double near_plane = std::max(distance - 4.0 * r, distance * 1e-3);
   const double far_plane = distance + 8.0 * r;
+  if (ortho) {
+    const double h = distance * std::tan(fov_y / 2), w = h * std::max(aspect, 1e-3);
+    return glm::ortho(-w, w, -h, h, near_plane, far_plane);
+  }
   return glm::perspective(fov_y, std::max(aspect, 1e-3), near_plane, far_plane);
 }
 
+void Camera::set_view(View v, bool opposite) {
+  constexpr double kHalfPi = 1.5707963267948966;
+  ortho = true;
+  switch (v) {
+    case View::Front: yaw = opposite ? 2 * kHalfPi : 0.0; pitch = 0.0; break;
+    case View::Right: yaw = opposite ? -kHalfPi : kHalfPi; pitch = 0.0; break;
+    // a hair off the pole, so right() (forward x +Y) stays defined
+    case View::Top: yaw = 0.0; pitch = opposite ? -(kHalfPi - 1e-6) : kHalfPi - 1e-6; break;
+  }
+}
+
 void Camera::orbit(double dx, double dy) {
+  ortho = false;  // as Blender's auto-perspective: orbiting leaves an axis view
   yaw -= dx * 0.008;
   pitch = std::clamp(pitch + dy * 0.008, -1.55, 1.55);
 }
@@ -42,6 +58,7 @@ void Camera::frame(const glm::dvec3& c, double radius) {
 }
 
 void Camera::reset(const glm::dvec3& c, double radius) {
+  ortho = false;
   yaw = 0.45;
   pitch = 0.30;
   scene_radius = std::max(radius, 1e-6);
@@ -67,7 +84,7 @@ Ray Camera::ray(double px, double py, const Viewport& vp) const {
 }
 
 double Camera::pixel_size_at(const glm::dvec3& p, const Viewport& vp) const {
-  const double depth = std::max(glm::dot(p - eye(), forward()), 1e-9);
+  const double depth = ortho ? distance : std::max(glm::dot(p - eye(), forward()), 1e-9);
   return 2.0 * depth * std::tan(fov_y / 2) / std::max(vp.h, 1.0f);
 }
 

@@ -24,6 +24,7 @@ class Camera {
   double pitch = 0.30;  // radians above the horizon
   double fov_y = glm::radians(35.0);
   double scene_radius = 1.0;
+  bool ortho = false;  // orthographic: the view's height is what the perspective shows at the target
 
   glm::dvec3 eye() const;
   glm::dvec3 forward() const;  // unit, from eye to target
@@ -39,6 +40,10 @@ class Camera {
   // Frames a sphere (centre, radius) so it fills the viewport.
   void frame(const glm::dvec3& centre, double radius);
   void reset(const glm::dvec3& centre, double radius);
+  // Blender's numpad views, orthographic: 1 front (looking along -Z), 3 right
+  // side (along -X), 7 top (down -Y); opposite: the back, left and bottom.
+  enum class View { Front, Right, Top };
+  void set_view(View v, bool opposite);
 
   // World point -> window pixel; z is NDC depth in [-1,1]. Returns false
   // behind the eye.

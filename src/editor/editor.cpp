@@ -4,6 +4,7 @@
 #include "editor/editor.hpp"
 
 #include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <stb_image_write.h>
@@ -192,7 +193,8 @@ int App::run() {
   if (!options_.frame_log_path.empty()) {
     frame_log_ = std::fopen(options_.frame_log_path.c_str(), "w");
     if (!frame_log_) std::cerr << "warning: cannot write the frame log " << options_.frame_log_path << ".\n";
-    else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running\n");
+    else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running wait_ms "
+                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms\n");
   }
 
   // the scene: the given files, else the bundled default scene
@@ -244,9 +246,17 @@ int App::run() {
 }
 
 void App::frame() {
-  const bool busy = binder_.running() || loader_.running() || layer_task_.running() || ui_.drag != UiState::Drag::None ||
-                    glfwGetTime() - last_activity_ < 1.0 || !options_.screenshot_path.empty() ||
-                    !ui_.toasts.empty();
+  // Redraw only on change: while the user drags, plays or has just given
+  // input, frames run back to back (at most ~60 a second); while a task runs
+  // and nothing else moves, ten a second refresh its progress bar; otherwise
+  // the loop sleeps in glfwWaitEvents until an event or the next deadline
+  // (a message that expires, the autosave check).
+  const double now0 = glfwGetTime();
+  const bool tasks = binder_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
+                     sequence_task_.running();
+  const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < 0.3 ||
+                         !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
+  if (redraw_frames_ > 0) --redraw_frames_;
   // releases held back last frame go to ImGui now, before new events
   std::vector<DeferredRelease> releases = std::move(deferred_releases_);
   deferred_releases_.clear();
@@ -254,8 +264,18 @@ void App::frame() {
   for (const auto& r : releases) {
     ImGui_ImplGlfw_KeyCallback(window_, r.key, r.scancode, GLFW_RELEASE, r.mods);
   }
-  if (busy || !releases.empty()) glfwPollEvents();
-  else glfwWaitEventsTimeout(0.25);
+  double wait_ms = 0.0;
+  if (animating || !releases.empty()) {
+    glfwPollEvents();
+  } else {
+    double timeout = tasks ? 0.1 : 1e9;
+    for (const auto& t : ui_.toasts) timeout = std::min(timeout, std::max(0.0, t.until - now0) + 0.01);
+    if (autosaver_ && autosaver_->dirty()) timeout = std::min(timeout, 1.0);
+    if (timeout < 1e9) glfwWaitEventsTimeout(timeout);
+    else glfwWaitEvents();
+    wait_ms = (glfwGetTime() - now0) * 1000.0;
+  }
+  ++(wait_ms > 0 ? idle_waits_ : busy_frames_);
   const double t_start = glfwGetTime();
   const double interval = (t_start - last_frame_start_) * 1000.0;
   last_frame_start_ = t_start;
@@ -275,16 +295,18 @@ void App::frame() {
     std::vector<std::string> d = std::move(drops_);
     drops_.clear();
     if (d.size() >= 2) act("Open", [&] { open_files(d[0], d[1]); });
-    else if (!scene_.mesh) act("Open", [&] { open_files(d[0], ""); });
-    else ui_.dropped_path = d[0];
+    else open_any(d[0]);
   }
 
   poll_tasks();
   workflow_frame();
+  const double t_ui = glfwGetTime();
   draw_ui();
   handle_shortcuts();
   handle_viewport_input();
+  const double t_deform = glfwGetTime();
   update_deformation();
+  const double t_after_deform = glfwGetTime();
 
   // gizmo and box selection go under the panels
   if (has_editable_control() && active().num_selected() > 0 && ui_.drag != UiState::Drag::Box) {
@@ -300,14 +322,20 @@ void App::frame() {
   }
 
   ImGui::Render();
+  const std::uint64_t uploads_before = upload_count_;
+  const bool state_before = state_dirty_;
+  const double t_upload = glfwGetTime();
   upload();
+  const double t_scene = glfwGetTime();
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   glViewport(0, 0, fbw, fbh);
   glClearColor(0.10f, 0.105f, 0.115f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   render_scene();
+  const double t_imgui = glfwGetTime();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  const double t_rest = glfwGetTime();
 
   // screenshot mode: once the scene is loaded and bound, a few frames for the
   // layout to settle, then save and quit
@@ -332,24 +360,47 @@ void App::frame() {
     ui_.browser_was_visible = browser_.visible();
     state_dirty_ = true;
   }
-  if (!options_.state_path.empty() && state_dirty_) {
+  // the test hook's snapshot (the deformed mesh in JSON: milliseconds on a
+  // big mesh) at most ten times a second while a drag runs
+  const bool dragging = ui_.drag != UiState::Drag::None;
+  if (!options_.state_path.empty() && state_dirty_ && (!dragging || glfwGetTime() - last_state_write_ > 0.1)) {
     state_dirty_ = false;
+    last_state_write_ = glfwGetTime();
     write_state_file();
   }
+  const double t_swap = glfwGetTime();
   glfwSwapBuffers(window_);
+  // where this frame's time went (the status bar): the panels and input, the
+  // deformation (product and normals), the GPU upload, the scene's draw
+  // calls, ImGui's, and the swap (where llvmpipe rasterises)
+  {
+    FrameTimes& ft = ui_.times;
+    const double t_end = glfwGetTime();
+    ft.ui_ms = ((t_deform - t_ui) + (t_upload - t_after_deform)) * 1000.0;
+    ft.upload_ms = (t_scene - t_upload) * 1000.0;
+    ft.scene_ms = (t_imgui - t_scene) * 1000.0;
+    ft.imgui_ms = (t_rest - t_imgui) * 1000.0;
+    ft.swap_ms = (t_end - t_swap) * 1000.0;
+    ft.deform_ms = (t_after_deform - t_deform) * 1000.0;
+  }
+  // something changed without input (a result landed, a message came): one
+  // more frame, so ImGui's layout settles before the loop sleeps
+  if (upload_count_ != uploads_before || state_before) redraw_frames_ = std::max(redraw_frames_, 1);
   const double work = (glfwGetTime() - t_start) * 1000.0;
   ui_.work_ms = 0.9 * ui_.work_ms + 0.1 * work;
   ui_.frame_ms = interval;
   ui_.fps = 0.9 * ui_.fps + 0.1 * (interval > 0 ? 1000.0 / interval : 0.0);
   if (frame_log_) {
-    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d\n", frame_index_, interval, work, binder_.running() ? 1 : 0,
-                 loader_.running() ? 1 : 0, binder_.retiring());
+    const FrameTimes& t = ui_.times;
+    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f\n", frame_index_, interval, work,
+                 binder_.running() ? 1 : 0, loader_.running() ? 1 : 0, binder_.retiring(), wait_ms, t.ui_ms,
+                 t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
     std::fflush(frame_log_);
   }
   ++frame_index_;
   // at most ~60 frames a second when the driver does not wait for vsync
   const double spent = glfwGetTime() - t_start;
-  if (busy && spent < 1.0 / 60.0 && options_.screenshot_path.empty())
+  if (animating && spent < 1.0 / 60.0 && options_.screenshot_path.empty())
     std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / 60.0 - spent));
 }
 
@@ -374,7 +425,13 @@ void App::render_scene() {
   // drawn at half resolution and stretched; full resolution once it stops.
   const bool navigating = ui_.drag == UiState::Drag::Orbit || ui_.drag == UiState::Drag::Pan ||
                           ui_.drag == UiState::Drag::Dolly || ImGui::GetIO().MouseWheel != 0;
-  const int div = (renderer_->software() && navigating && binder_.running()) ? 2 : 1;
+  // The same while a gizmo drag or a G/R/S runs, when a full-resolution
+  // scene took longer than 20 ms to draw (llvmpipe on a big mesh).
+  const bool editing = ui_.drag == UiState::Drag::Gizmo || modal_.active();
+  const int div = (renderer_->software() && ((navigating && binder_.running()) ||
+                                             ((navigating || editing) && full_scene_ms_ > 20.0)))
+                      ? 2
+                      : 1;
   const int rw = std::max(1, w / div), rh = std::max(1, h / div);
   s.point_size /= float(div);
   // redraw the scene only when something it shows changed
@@ -393,11 +450,14 @@ void App::render_scene() {
     renderer_->present(x, y, w, h);
     last_scene_key_ = SceneKey{};
   }
-  if (!(key == last_scene_key_)) {
+  const double t0 = glfwGetTime();
+  const bool redraw = !(key == last_scene_key_);
+  if (redraw) {
     renderer_->draw(VP, V, w, h, rw, rh, s);
     last_scene_key_ = key;
   }
-  renderer_->present(x, y, w, h);
+  renderer_->present(x, y, w, h);  // llvmpipe rasterises here, when it reads the scene back
+  if (redraw && div == 1) full_scene_ms_ = (glfwGetTime() - t0) * 1000.0;
 }
 
 void App::capture(const std::string& path) {
@@ -441,12 +501,20 @@ void App::write_state_file() {
   j["mode"] = mode_info(ui_.mode).method;
   j["bound"] = binding_usable();
   j["binding_method"] = scene_.binding ? scene_.binding->method : "";
+  j["binding_grid"] = scene_.binding ? scene_.binding_grid : 0;
+  j["bind_seconds"] = scene_.last_bind_seconds;
+  j["grid_field"] = {ui_.grid_field[0], ui_.grid_field[1]};
+  j["idle_waits"] = idle_waits_;
   j["bind_running"] = binder_.running();
   j["loading"] = loader_.running();
   j["undo_steps"] = undo_.size();
   j["redo_steps"] = redo_.size();
   j["error"] = ui_.error_pending ? ui_.error_message : "";
   j["gizmo_mode"] = int(gizmo_.mode);
+  j["ortho"] = camera_.ortho;
+  j["modal"] = int(modal_.kind);
+  j["fields"] = {{"rotate", {ui_.rotate_deg[0], ui_.rotate_deg[1], ui_.rotate_deg[2]}},
+                 {"scale", {ui_.scale[0], ui_.scale[1], ui_.scale[2]}}};
   j["browser_open"] = browser_.visible();
   if (has_editable_control()) {
     const auto& c = active();
@@ -478,8 +546,12 @@ void App::write_state_file() {
   j["shader_dir"] = shader_dir_;
   if (scene_.mesh) {
     j["mesh_path"] = scene_.mesh->path;
-    std::vector<float> d(scene_.deformed.data(), scene_.deformed.data() + scene_.deformed.size());
-    j["deformed"] = d;
+    // not while a drag runs: its JSON takes longer than the frame (a
+    // snapshot with it follows the release)
+    if (ui_.drag == UiState::Drag::None && !modal_.active()) {
+      std::vector<float> d(scene_.deformed.data(), scene_.deformed.data() + scene_.deformed.size());
+      j["deformed"] = d;
+    }
   }
   workflow_state(j);
   const std::string text = j.dump();
@@ -496,9 +568,27 @@ void App::handle_shortcuts() {
   keys_.clear();
   ImGuiIO& io = ImGui::GetIO();
   if (browser_.visible()) return;
+  // a modal dialog (no cage, error, replace?) takes every key: nothing
+  // changes behind it
+  if (ImGui::GetTopMostPopupModal() != nullptr) return;
   for (const KeyEvent& k : keys) {
+    if (!io.WantTextInput && modal_key(k)) continue;  // G/R/S running: axis locks, typed values
     if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
     const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
+    // Blender's numpad views (Ctrl: the opposite side), 5: orthographic on/off
+    if (!io.WantTextInput && (k.key == GLFW_KEY_KP_1 || k.key == GLFW_KEY_KP_3 || k.key == GLFW_KEY_KP_7)) {
+      camera_.set_view(k.key == GLFW_KEY_KP_1 ? Camera::View::Front
+                       : k.key == GLFW_KEY_KP_3 ? Camera::View::Right
+                                                : Camera::View::Top,
+                       ctrl);
+      state_dirty_ = true;
+      continue;
+    }
+    if (!io.WantTextInput && k.key == GLFW_KEY_KP_5) {
+      camera_.ortho = !camera_.ortho;
+      state_dirty_ = true;
+      continue;
+    }
     // application shortcuts work unless a text field has the keyboard
     if (ctrl) {
       if (io.WantTextInput) continue;
@@ -518,7 +608,8 @@ void App::handle_shortcuts() {
     switch (k.key) {
       case GLFW_KEY_W: gizmo_.mode = GizmoMode::Translate; state_dirty_ = true; break;
       case GLFW_KEY_E: gizmo_.mode = GizmoMode::Rotate; state_dirty_ = true; break;
-      case GLFW_KEY_R: gizmo_.mode = GizmoMode::Scale; state_dirty_ = true; break;
+      case GLFW_KEY_T: gizmo_.mode = GizmoMode::Scale; state_dirty_ = true; break;
+      case GLFW_KEY_G: case GLFW_KEY_R: case GLFW_KEY_S: modal_begin(k.key); break;
       case GLFW_KEY_F: frame_selection(false); break;
       case GLFW_KEY_HOME: frame_selection(true); break;
       case GLFW_KEY_A: select_all(!alt); break;
@@ -552,6 +643,10 @@ void App::handle_viewport_input() {
   const bool editable = has_editable_control();
   auto& c = active();
   const bool gizmo_on = editable && c.num_selected() > 0;
+  if (modal_.active()) {
+    modal_update();
+    return;
+  }
   if (ui_.mode == Mode::VectorField && ui_.drag == UiState::Drag::None && vf_handle_input()) return;
 
   // continue a drag that started in the viewport, wherever the mouse is now
@@ -565,6 +660,7 @@ void App::handle_viewport_input() {
       case UiState::Drag::Gizmo: {
         const GizmoTransform T = gizmo_.drag(camera_, vp, m, io.KeyCtrl);
         apply_transform(ui_.drag_before, T, ui_.gizmo_centre);
+        show_in_fields(T);
         break;
       }
       case UiState::Drag::Click:

@@ -428,6 +428,7 @@ void App::save_session_action(const std::string& path) {
   discard_recovery(recovery_control_path(recovery_path(wf_.session_path), false));
   discard_recovery(recovery_control_path(recovery_path(wf_.session_path), true));
   wf_.session_path = path;
+  config_.add_recent(path);
   autosaver_.emplace(path, autosave_interval());
   autosaver_->mark_saved();
   wf_.dirty = false;
@@ -456,6 +457,7 @@ void App::open_session(const std::string& path, bool from_recovery) {
   }
   cancel_bind();
   wf_.playing = false;
+  if (!from_recovery) config_.add_recent(path);
   loader_label_ = "Opening " + fs::path(path).filename().string();
   const std::string mesh_path = s.mesh_path, control_path = s.control_path, kind = s.control_kind;
   loader_.start([mesh_path, control_path, kind](Progress& progress) {

@@ -137,21 +137,16 @@ void Renderer::set_mesh_topology(const MatrixX3i& F) {
 
 void Renderer::set_mesh_positions(const MatrixX3f& P, const MatrixX3f& N) {
   const auto bytes = static_cast<GLsizeiptr>(P.size() * sizeof(float));
+  // glBufferData every time orphans the old storage: the driver need not wait
+  // for the frame still drawing from it (llvmpipe would, on glBufferSubData)
   glBindBuffer(GL_ARRAY_BUFFER, mesh_pos_);
-  if (mesh_vertices_ != P.rows()) {
-    glBufferData(GL_ARRAY_BUFFER, bytes, P.data(), GL_DYNAMIC_DRAW);
-  } else {
-    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, P.data());
-  }
+  glBufferData(GL_ARRAY_BUFFER, bytes, P.data(), GL_STREAM_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, mesh_nrm_);
+  glBufferData(GL_ARRAY_BUFFER, bytes, N.data(), GL_STREAM_DRAW);
   if (mesh_vertices_ != P.rows()) {
-    glBufferData(GL_ARRAY_BUFFER, bytes, N.data(), GL_DYNAMIC_DRAW);
-    // colour buffer sized with the mesh (grey until the weight view sets it)
     std::vector<float> grey(static_cast<size_t>(P.size()), 0.7f);
     glBindBuffer(GL_ARRAY_BUFFER, mesh_col_);
     glBufferData(GL_ARRAY_BUFFER, bytes, grey.data(), GL_DYNAMIC_DRAW);
-  } else {
-    glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, N.data());
   }
   mesh_vertices_ = static_cast<int>(P.rows());
 }

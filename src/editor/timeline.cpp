@@ -143,9 +143,7 @@ void App::push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::stri
   e.label = std::move(label);
   e.track_before = std::move(before);
   e.track_after = std::make_shared<const KeyframeTrack>(track_);
-  undo_.push_back(std::move(e));
-  while (undo_.size() > 1000) undo_.pop_front();
-  redo_.clear();
+  push_history(std::move(e));
   ++track_edits_;
   state_dirty_ = true;
 }

@@ -50,9 +50,11 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Open mesh...")) open_browser(FilePurpose::OpenMesh);
     if (ImGui::MenuItem("Open cage or lattice...", "Ctrl+Shift+O", false, scene_.mesh != nullptr))
       open_browser(FilePurpose::OpenCage);
+    if (ImGui::MenuItem("Open pose (the cage or lattice, moved)...", nullptr, false, has_editable_control()))
+      open_browser(FilePurpose::OpenPose);
     if (ImGui::BeginMenu("Open recent", !config_.recent_files.empty())) {
       for (const auto& r : config_.recent_files) {
-        if (ImGui::MenuItem(fs::path(r).filename().string().c_str())) act("Open", [&] { open_files(r, ""); });
+        if (ImGui::MenuItem(fs::path(r).filename().string().c_str())) open_any(r);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.c_str());
       }
       ImGui::EndMenu();
@@ -172,8 +174,12 @@ void App::draw_side_panel() {
     ImGui::TextDisabled("HARMONIC");
     ImGui::SetNextItemWidth(-70);
     ImGui::SliderInt("grid", &ui_.grid, 16, 256, "%d cells");
-    help_marker("Cells on the longest side of the cage's box. 64 is quick; 128 and more are smooth but slow.");
+    // asked of the slider itself, before the help marker becomes the last item
     if (ImGui::IsItemDeactivatedAfterEdit() && ui_.auto_bind) request_bind();
+    const ImVec2 g0 = ImGui::GetItemRectMin(), g1 = ImGui::GetItemRectMax();
+    ui_.grid_field[0] = 0.5f * (g0.x + g1.x);
+    ui_.grid_field[1] = 0.5f * (g0.y + g1.y);
+    help_marker("Cells on the longest side of the cage's box. 64 is quick; 128 and more are smooth but slow.");
   } else if (ui_.mode == Mode::VectorField) {
     vf_draw_panel();
   } else if (ui_.mode == Mode::Mvc || ui_.mode == Mode::Green) {
@@ -298,6 +304,9 @@ void App::draw_side_panel() {
       ImGui::Combo("falloff", &ui_.falloff, falloffs, 3);
     }
     ImGui::Checkbox("Mirror", &ui_.mirror);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Symmetric editing: a point's partner across the rest shape's mid-plane (X, Y or Z) "
+                        "gets the mirrored move.");
     if (ui_.mirror) {
       ImGui::SameLine();
       ImGui::RadioButton("X", &ui_.mirror_axis, 0);
@@ -346,14 +355,29 @@ void App::draw_status_bar() {
     ImGui::SameLine();
     ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", scene_.last_bind_seconds, ui_.deform_ms,
                 ui_.normals_ms);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The last deformation: the product W(C - C_rest) and the vertex normals.\n"
+                        "The right end: where the last frame went (panels, deform, upload, scene, ImGui, swap).");
   } else {
     ImGui::TextDisabled("No mesh. File > Open mesh, or drop a file on the window.");
   }
-  const char* right_fmt = "%.0f fps  %.1f ms";
-  char right[64];
-  std::snprintf(right, sizeof right, right_fmt, ui_.fps, ui_.work_ms);
+  // where the last frame's time went: its largest part here, every part in
+  // the tooltip (llvmpipe rasterises in the swap)
+  const FrameTimes& t = ui_.times;
+  const std::pair<const char*, double> parts[] = {{"panels", t.ui_ms},   {"deform", t.deform_ms},
+                                                  {"upload", t.upload_ms}, {"scene", t.scene_ms},
+                                                  {"ImGui", t.imgui_ms},   {"swap", t.swap_ms}};
+  const auto* top = &parts[0];
+  for (const auto& p : parts)
+    if (p.second > top->second) top = &p;
+  char right[96];
+  std::snprintf(right, sizeof right, "frame %.1f ms (%s %.1f)", ui_.work_ms, top->first, top->second);
   ImGui::SameLine(mv->Size.x - ImGui::CalcTextSize(right).x - 12.0f * ui_.ui_scale);
   ImGui::TextUnformatted(right);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The last frame, in ms: panels and input %.1f, deform %.1f, upload %.1f, scene draw %.1f,\n"
+                      "ImGui draw %.1f, swap %.1f (the software rasteriser works there). Idle, the editor sleeps.",
+                      t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
   ImGui::End();
   ImGui::PopStyleVar();
 }
@@ -367,11 +391,17 @@ void App::draw_weight_legend() {
   dl->AddRectFilled(ImVec2(p0.x - 8 * s, p0.y - 26 * s), ImVec2(p0.x + 84 * s, p0.y + h + 12 * s),
                     IM_COL32(20, 20, 24, 170), 4 * s);
   dl->AddText(ImVec2(p0.x - 2 * s, p0.y - 22 * s), IM_COL32(230, 230, 230, 255), "weight");
+  // The mesh's colour map scales positive weights by the largest and
+  // negative ones by the most negative (diverging_color): the bar shows the
+  // same, positives over the top part and negatives under the bottom part,
+  // each with its own full ramp, so the bar's colours are the mesh's.
   const float lo = weight_min_, hi = weight_max_;
+  const bool neg = lo < -1e-6f, pos = hi > 1e-6f;
+  const float split = neg && pos ? 0.5f : (neg ? 0.0f : 1.0f);  // fraction of the bar above zero
   const int steps = 48;
   for (int i = 0; i < steps; ++i) {
-    const float t0 = float(i) / steps, t1 = float(i + 1) / steps;
-    const float v = hi + (lo - hi) * (t0 + t1) * 0.5f;
+    const float t0 = float(i) / steps, t1 = float(i + 1) / steps, t = 0.5f * (t0 + t1);
+    const float v = t < split ? hi * (1.0f - t / split) : lo * ((t - split) / std::max(1e-6f, 1.0f - split));
     const glm::vec3 c = diverging_color(v, lo, hi);
     dl->AddRectFilled(ImVec2(p0.x, p0.y + t0 * h), ImVec2(p0.x + w, p0.y + t1 * h + 1),
                       ImGui::GetColorU32(ImVec4(c.r, c.g, c.b, 1)));
@@ -382,9 +412,10 @@ void App::draw_weight_legend() {
     dl->AddLine(ImVec2(p0.x + w, y), ImVec2(p0.x + w + 4 * s, y), IM_COL32(230, 230, 230, 255));
     dl->AddText(ImVec2(p0.x + w + 7 * s, y - 7 * s), IM_COL32(230, 230, 230, 255), buf);
   };
-  label(hi, p0.y);
-  label(lo, p0.y + h);
-  if (hi > 0 && lo < 0) label(0.0f, p0.y + h * hi / (hi - lo));
+  // labels at least half a bar apart: they never overlap
+  if (pos) label(hi, p0.y);
+  label(0.0f, p0.y + h * split);
+  if (neg) label(lo, p0.y + h);
   if (active().num_selected() == 0)
     dl->AddText(ImVec2(vp.x + 12 * s, vp.y + vp.h - 24 * s), IM_COL32(230, 230, 230, 255),
                 "Weight view: select a control point to see its weights.");
@@ -445,6 +476,11 @@ void App::draw_popups() {
       act("Box cage", [&] { make_box_cage_action(); });
       ImGui::CloseCurrentPopup();
     }
+    if (ImGui::Button("Make cage (automatic, then MVC)", ImVec2(300 * ui_.ui_scale, 0))) {
+      if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField) set_mode(Mode::Mvc);
+      act("Make cage", [&] { make_auto_cage_action(); });
+      ImGui::CloseCurrentPopup();
+    }
     if (ImGui::Button("Open a cage file...", ImVec2(300 * ui_.ui_scale, 0))) {
       ImGui::CloseCurrentPopup();
       open_browser(FilePurpose::OpenCage);
@@ -470,6 +506,14 @@ void App::draw_popups() {
       ui_.dropped_path.clear();
       ImGui::CloseCurrentPopup();
     }
+    ImGui::SameLine();
+    if (ImGui::Button("Pose", ImVec2(80 * ui_.ui_scale, 0))) {
+      const std::string p = ui_.dropped_path;
+      act("Open pose", [&] { open_pose(p); });
+      ui_.dropped_path.clear();
+      ImGui::CloseCurrentPopup();
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The cage or lattice in use, moved: the same vertices, posed.");
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(80 * ui_.ui_scale, 0))) {
       ui_.dropped_path.clear();

@@ -138,10 +138,8 @@ bool App::vf_handle_input() {
         auto before = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
         scene_.vf_strokes.push_back(std::move(vf_.stroke));
         auto after = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
-        undo_.push_back({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
-                         "Vector-field stroke", std::move(before), std::move(after), nullptr, nullptr});
-        while (undo_.size() > 200) undo_.pop_front();
-        redo_.clear();
+        push_history({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
+                      "Vector-field stroke", std::move(before), std::move(after), nullptr, nullptr});
       }
       vf_.stroke = VfStroke{};
       vf_.before = MatrixX3d();

@@ -172,4 +172,33 @@ inline void drag(int x0, int y0, int x1, int y1) {
   std::this_thread::sleep_for(300ms);
 }
 
+inline void move_to(int x, int y) {
+  xdo("mousemove " + std::to_string(x) + " " + std::to_string(y));
+  std::this_thread::sleep_for(250ms);
+}
+
+// The state once the default scene is bound and a few frames have settled
+// the layout (the panels' sizes, hence the viewport, move in the first ones).
+inline json settled_default_scene(Editor& ed) {
+  ed.wait_for(is_bound, 120s, "the default scene bound");
+  std::this_thread::sleep_for(300ms);
+  return ed.state();
+}
+
+// Clicks control point i and drags the gizmo's x arrow by px pixels; returns
+// the state after the edit landed on the history.
+inline json select_and_drag_x(Editor& ed, const json& s0, int i, double px, int undo_after) {
+  const auto scr = vec(s0["control"]["screen"]);
+  auto [cx, cy] = ed.screen(s0, scr[3 * i], scr[3 * i + 1]);
+  move_to(cx, cy);
+  xdo("click 1");
+  const json s1 = ed.wait_for([&](const json& s) { return s["control"]["selected"] == json::array({i}); }, 10s,
+                              "the clicked vertex selected");
+  const auto c = vec(s1["gizmo"]["centre"]), tip = vec(s1["gizmo"]["tips"][0]);
+  const double dx = tip[0] - c[0], dy = tip[1] - c[1], len = std::hypot(dx, dy);
+  auto [gx, gy] = ed.screen(s1, c[0] + 0.7 * dx, c[1] + 0.7 * dy);
+  drag(gx, gy, int(std::lround(gx + px * dx / len)), int(std::lround(gy + px * dy / len)));
+  return ed.wait_for([&](const json& s) { return s.value("undo_steps", 0) == undo_after; }, 10s, "the edit");
+}
+
 }  // namespace cd::editor_test

@@ -276,7 +276,10 @@ TEST(Editor, Responsiveness) {
     long frame;
     double interval, work;
     int binding, loading;
-    ls >> frame >> interval >> work >> binding >> loading;
+    int retiring = 0;
+    double wait = 0;  // the time the loop slept waiting for events (nothing to draw): not the frame's
+    ls >> frame >> interval >> work >> binding >> loading >> retiring >> wait;
+    interval -= wait;
     bind_run = binding && !loading ? bind_run + 1 : 0;
     if (bind_run > 2) {
       ++during;

@@ -1,0 +1,96 @@
+// The editor's side of the modal transforms (modal_transform.hpp): G/R/S
+// start one on the selection, keys and the mouse steer it, and it ends as
+// one edit on the history or with the points put back.
+#include <imgui.h>
+
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/euler_angles.hpp>
+
+#include "editor/app.hpp"
+
+namespace cd::editor {
+
+bool App::modal_begin(int glfw_key) {
+  if (!has_editable_control() || active().num_selected() == 0 || ui_.drag != UiState::Drag::None) return false;
+  ModalTransform m;
+  m.kind = glfw_key == GLFW_KEY_G   ? ModalTransform::Kind::Grab
+           : glfw_key == GLFW_KEY_R ? ModalTransform::Kind::Rotate
+                                    : ModalTransform::Kind::Scale;
+  const ImVec2 p = ImGui::GetIO().MousePos;
+  m.start_mouse = glm::dvec2(p.x, p.y);
+  m.centre = selection_centre();
+  m.before = active().posed;
+  modal_ = std::move(m);
+  state_dirty_ = true;
+  return true;
+}
+
+bool App::modal_key(const KeyEvent& k) {
+  if (!modal_.active()) return false;
+  if (k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER) modal_end(true);
+  else if (k.key == GLFW_KEY_ESCAPE) modal_end(false);
+  else modal_.key(k.key);
+  modal_dirty_ = true;
+  return true;  // every key belongs to the transform while it runs
+}
+
+void App::modal_update() {
+  if (!modal_.active()) return;
+  ImGuiIO& io = ImGui::GetIO();
+  if (ImGui::IsMouseClicked(0)) {
+    modal_end(true);
+    return;
+  }
+  if (ImGui::IsMouseClicked(1)) {
+    modal_end(false);
+    return;
+  }
+  const glm::dvec2 m(io.MousePos.x, io.MousePos.y);
+  if (modal_dirty_ || io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
+    modal_dirty_ = false;
+    const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, m);
+    apply_transform(modal_.before, T, modal_.centre);
+    show_in_fields(T);
+  }
+  const std::string text = modal_.describe(modal_transform(modal_, camera_, ui_.viewport, m));
+  const Viewport& vp = ui_.viewport;
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const ImVec2 at(vp.x + 10 * ui_.ui_scale, vp.y + 8 * ui_.ui_scale);
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2), IM_COL32(20, 20, 24, 200), 3);
+  dl->AddText(at, IM_COL32(255, 220, 120, 255), text.c_str());
+}
+
+void App::show_in_fields(const GizmoTransform& T) {
+  // T.linear = R S with R = Rz Ry Rx (the panel's order) and S diagonal:
+  // the column norms are the scales, the normalised columns R
+  glm::dmat3 R = T.linear;
+  glm::dvec3 S(1.0);
+  for (int k = 0; k < 3; ++k) {
+    S[k] = glm::length(R[k]);
+    if (S[k] > 1e-12) R[k] /= S[k];
+  }
+  double z = 0, y = 0, x = 0;
+  glm::extractEulerAngleZYX(glm::dmat4(R), z, y, x);
+  const double deg[3] = {glm::degrees(x), glm::degrees(y), glm::degrees(z)};
+  for (int k = 0; k < 3; ++k) {
+    ui_.rotate_deg[k] = std::abs(deg[k]) < 1e-9 ? 0.0f : float(deg[k]);
+    ui_.scale[k] = float(S[k]);
+  }
+}
+
+void App::modal_end(bool confirm) {
+  if (!modal_.active()) return;
+  const char* names[] = {"", "Move", "Rotate", "Scale"};
+  auto& c = active();
+  if (confirm) {
+    push_edit(modal_.before, names[int(modal_.kind)]);
+  } else {
+    c.posed = modal_.before;
+    control_positions_dirty_ = true;
+  }
+  modal_ = ModalTransform{};
+  deform_dirty_ = state_dirty_ = true;
+}
+
+}  // namespace cd::editor

@@ -1,0 +1,302 @@
+// Editor tests of what a new user met on real meshes: the frame loop sleeps
+// when nothing changes, a vector-field edit starts from an FFD pose, the
+// harmonic grid rebinds, a new cage drops the old cage's edits, a session
+// joins the recent files, and the "No cage" dialog changes nothing behind it.
+// The real binary under Xvfb driven through xdotool (as editor_tests.cpp).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include <Eigen/Core>
+
+#include "editor_harness.hpp"
+
+using namespace cd::editor_test;
+
+namespace {
+
+fs::path workdir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("cagedeform_fixes_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d / "config" / "cagedeform");
+  std::ofstream(d / "config" / "cagedeform" / "editor.json") << R"({"window_width": 1240, "window_height": 760})";
+  return d;
+}
+
+std::string asset(const std::string& name) { return std::string(CAGEDEFORM_SOURCE_DIR) + "/assets/" + name; }
+
+// Frames logged (lines of the --frame-log file) so far.
+int logged_frames(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') ++n;
+  return n;
+}
+
+double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return 1e30;
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+}  // namespace
+
+// Idle (bound, no input, nothing running), the loop sleeps on events: over
+// three seconds it draws at most a couple of frames (it drew four a second
+// while polling with a timeout), and it answers input at once afterwards.
+TEST(Fixes, IdleSleeps) {
+  const fs::path dir = workdir("idle");
+  const fs::path log = dir / "frames.txt";
+  Editor ed(dir, {"--frame-log", log.string()});
+  const json s0 = settled_default_scene(ed);
+  std::this_thread::sleep_for(9s);  // messages expire (8 s at most), the last input is old
+  const int n0 = logged_frames(log);
+  std::this_thread::sleep_for(3s);
+  const int n1 = logged_frames(log);
+  EXPECT_LE(n1 - n0, 2) << "frames drawn in 3 s of idle";
+  // input still wakes it: select all with A
+  xdo("key a");
+  const json s1 = ed.wait_for(
+      [&](const json& s) { return s["control"]["selected"].size() == s0["control"]["points"].size() / 3; }, 5s,
+      "A selects every point");
+  EXPECT_GT(logged_frames(log), n1);
+}
+
+// Vector field over an FFD pose: pose a lattice point, press 5: the mesh
+// stays as the lattice posed it (the strokes' base is that pose), and it is
+// bound without a "posed but not bound" warning.
+TEST(Fixes, VectorFieldOnFfdPose) {
+  const fs::path dir = workdir("vf_ffd");
+  Editor ed(dir, {asset("default_mesh.obj"), "--method", "ffd"});
+  const json s0 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("mode", "") == "ffd"; }, 120s,
+                              "the lattice bound");
+  std::this_thread::sleep_for(500ms);
+  const json r = ed.state();
+  const auto rest = vec(r["deformed"]);
+  const int i = isolated_point(r);
+  ASSERT_GE(i, 0);
+  const json s1 = select_and_drag_x(ed, r, i, 80.0, 1);
+  const json posed = ed.wait_for([&](const json& s) { return is_bound(s) && max_abs_diff(vec(s["deformed"]), rest) > 0; },
+                                 10s, "the pose deforms the mesh");
+  const auto D = vec(posed["deformed"]);
+  const double moved = max_abs_diff(D, rest);
+  ASSERT_GT(moved, 1e-3);
+  xdo("key 5");
+  const json s2 = ed.wait_for([](const json& s) { return s.value("mode", "") == "vfield"; }, 10s, "vector-field mode");
+  std::this_thread::sleep_for(500ms);
+  const json s3 = ed.state();
+  EXPECT_TRUE(s3["vf"]["on_deformation"].get<bool>()) << "the strokes start from the lattice's deformation";
+  EXPECT_EQ(s3["vf"]["under"].get<std::string>(), "ffd");
+  // the same vertices as the FFD pose drew (float, from the double base)
+  EXPECT_LT(max_abs_diff(vec(s3["deformed"]), D), 1e-5 * std::max(1.0, moved)) << "the mesh keeps the FFD pose";
+  EXPECT_GT(max_abs_diff(vec(s3["deformed"]), rest), 0.5 * moved) << "not the undeformed mesh";
+  EXPECT_EQ(slurp((dir / "stderr.txt").string()).find("posed but not bound"), std::string::npos);
+}
+
+// With auto-bind on, a new harmonic grid size typed into the slider binds
+// again on that grid (the tooltip's promise).
+TEST(Fixes, HarmonicGridRebinds) {
+  const fs::path dir = workdir("grid");
+  Editor ed(dir, {"--method", "harmonic", "--grid", "16"});
+  const json s0 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("binding_grid", 0) == 16; }, 120s,
+                              "bound on a 16-cell grid");
+  std::this_thread::sleep_for(500ms);
+  const json s1 = ed.state();
+  const auto g = vec(s1["grid_field"]);
+  ASSERT_GT(g[0], 0.0);
+  auto [x, y] = ed.screen(s1, g[0], g[1]);
+  move_to(x, y);
+  xdo("keydown ctrl");
+  xdo("click 1");  // Ctrl+click: type a value into the slider
+  xdo("keyup ctrl");
+  std::this_thread::sleep_for(300ms);
+  xdo("key ctrl+a");
+  xdo("type 20");
+  xdo("key Return");
+  const json s2 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("binding_grid", 0) == 20; }, 120s,
+                              "bound again on a 20-cell grid");
+  EXPECT_EQ(s2.value("binding_grid", 0), 20);
+}
+
+// Opening another cage drops the old cage's edits: nothing to undo, and
+// Ctrl+Z leaves the new cage at rest.
+TEST(Fixes, NewCageDropsOldEdits) {
+  const fs::path dir = workdir("new_cage");
+  fs::copy_file(asset("default_cage.obj"), dir / "other_cage.obj");
+  Editor ed(dir, {});
+  const json s0 = settled_default_scene(ed);
+  const json s1 = select_and_drag_x(ed, s0, isolated_point(s0), 60.0, 1);
+  ASSERT_EQ(s1.value("undo_steps", 0), 1);
+  xdo("key ctrl+shift+o");
+  ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
+  std::this_thread::sleep_for(200ms);
+  xdo("type other_cage.obj");
+  xdo("key Return");
+  const json s2 = ed.wait_for(
+      [](const json& s) {
+        return is_bound(s) && s.value("control_source", std::string()).find("other_cage.obj") != std::string::npos;
+      },
+      60s, "the other cage bound");
+  EXPECT_EQ(s2.value("undo_steps", -1), 0) << "the old cage's edit is gone from the history";
+  const auto rest = vec(s2["control"]["rest"]);
+  EXPECT_EQ(vec(s2["control"]["points"]), rest);
+  xdo("key ctrl+z");
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(vec(ed.state()["control"]["points"]), rest);
+}
+
+// A saved session is in the recent files (written when the editor quits).
+TEST(Fixes, SessionInRecentFiles) {
+  const fs::path dir = workdir("recent");
+  {
+    Editor ed(dir, {});
+    const json s0 = settled_default_scene(ed);
+    select_and_drag_x(ed, s0, isolated_point(s0), 40.0, 1);
+    xdo("key ctrl+s");
+    ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
+    std::this_thread::sleep_for(200ms);
+    xdo("key Return");
+    ed.wait_for([](const json& s) { return !s["session"]["path"].get<std::string>().empty(); }, 10s,
+                "the session saved");
+    xdo("key ctrl+q");
+    ASSERT_EQ(ed.wait_exit(20s), 0);
+  }
+  const json cfg = json::parse(slurp((dir / "config" / "cagedeform" / "editor.json").string()));
+  const auto recent = cfg.value("recent_files", std::vector<std::string>{});
+  bool found = false;
+  for (const auto& r : recent) found |= fs::path(r).filename() == "default_mesh.json";
+  EXPECT_TRUE(found) << cfg.dump();
+}
+
+// A mesh without a cage: the "No cage" dialog opens, the method stays as it
+// was (MVC, the default), and keys do not reach the editor behind it.
+TEST(Fixes, NoCageDialogChangesNothing) {
+  const fs::path dir = workdir("no_cage");
+  Editor ed(dir, {asset("default_mesh.obj")});
+  const json s0 = ed.wait_for([](const json& s) { return !s.value("mesh_path", std::string()).empty(); }, 60s,
+                              "the mesh loaded");
+  std::this_thread::sleep_for(800ms);
+  EXPECT_EQ(ed.state().value("mode", ""), "mvc") << "the method does not change behind the dialog";
+  xdo("key 1");
+  xdo("key 3");
+  std::this_thread::sleep_for(800ms);
+  EXPECT_EQ(ed.state().value("mode", ""), "mvc") << "number keys do not reach the editor behind the dialog";
+}
+
+// Numpad 1 and 7 (Blender): the front and top views, orthographic: control
+// points that differ only in depth (z for the front view, y for the top)
+// land on the same pixel, and world +x runs to the right.
+TEST(Fixes, NumpadViews) {
+  const fs::path dir = workdir("numpad");
+  Editor ed(dir, {});
+  settled_default_scene(ed);
+  struct Case {
+    const char* key;
+    int depth_axis;
+  };
+  for (const Case c : {Case{"KP_1", 2}, Case{"KP_7", 1}}) {
+    xdo(std::string("key ") + c.key);
+    const json s = ed.wait_for([](const json& j) { return j.value("ortho", false); }, 10s, "an orthographic view");
+    std::this_thread::sleep_for(300ms);
+    const json t = ed.state();
+    const auto P = vec(t["control"]["points"]), S = vec(t["control"]["screen"]);
+    const int n = int(P.size() / 3);
+    int pairs = 0;
+    double worst = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        bool same = std::abs(P[3 * i + c.depth_axis] - P[3 * j + c.depth_axis]) > 1e-6;
+        for (int a = 0; a < 3; ++a)
+          if (a != c.depth_axis) same = same && std::abs(P[3 * i + a] - P[3 * j + a]) < 1e-9;
+        if (!same) continue;
+        ++pairs;
+        worst = std::max(worst, std::hypot(S[3 * i] - S[3 * j], S[3 * i + 1] - S[3 * j + 1]));
+      }
+    ASSERT_GT(pairs, 3) << c.key;
+    EXPECT_LT(worst, 0.5) << c.key << ": points one behind the other share a pixel";
+    // +x to the right: the point of largest x is right of the one of smallest x
+    int lo = 0, hi = 0;
+    for (int i = 0; i < n; ++i) {
+      if (P[3 * i] < P[3 * lo]) lo = i;
+      if (P[3 * i] > P[3 * hi]) hi = i;
+    }
+    EXPECT_GT(S[3 * hi], S[3 * lo] + 50) << c.key;
+    xdo("key KP_5");  // back to perspective for the next view
+    ed.wait_for([](const json& j) { return !j.value("ortho", true); }, 10s, "perspective again");
+  }
+}
+
+// Blender's G/R/S with an axis lock and a typed value, each one edit:
+// G X 0.25 moves the selected point by exactly 0.25 along x; with every
+// point selected, S X 2 doubles x about the centre; R Z 90 turns the
+// points a quarter about z through the centre. Esc puts them back.
+TEST(Fixes, ModalTransformsTyped) {
+  const fs::path dir = workdir("modal");
+  Editor ed(dir, {});
+  const json s0 = settled_default_scene(ed);
+  const auto P0 = vec(s0["control"]["points"]);
+  const int n = int(P0.size() / 3);
+  const int i = isolated_point(s0);
+  const auto scr = vec(s0["control"]["screen"]);
+  auto [cx, cy] = ed.screen(s0, scr[3 * i], scr[3 * i + 1]);
+  move_to(cx, cy);
+  xdo("click 1");
+  ed.wait_for([&](const json& s) { return s["control"]["selected"] == json::array({i}); }, 10s, "selected");
+  for (const char* k : {"g", "x", "0", "period", "2", "5", "Return"}) xdo(std::string("key ") + k);
+  const json s1 = ed.wait_for([](const json& s) { return s.value("undo_steps", 0) == 1; }, 10s, "G X 0.25");
+  auto P = vec(s1["control"]["points"]);
+  for (int v = 0; v < n; ++v)
+    for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(P[3 * v + a], P0[3 * v + a] + (v == i && a == 0 ? 0.25 : 0.0));
+  // every point: scale x by 2 about the centre, then rotate 90 degrees about z
+  xdo("key ctrl+z");
+  ed.wait_for([](const json& s) { return s.value("undo_steps", 1) == 0; }, 10s, "undo");
+  move_to(cx + 300, cy);  // away from the panels, so the keys reach the viewport
+  xdo("key a");
+  ed.wait_for([&](const json& s) { return int(s["control"]["selected"].size()) == n; }, 10s, "all selected");
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int v = 0; v < n; ++v) c += Eigen::Vector3d(P0[3 * v], P0[3 * v + 1], P0[3 * v + 2]) / n;
+  for (const char* k : {"s", "x", "2", "Return"}) xdo(std::string("key ") + k);
+  const json s2 = ed.wait_for([](const json& s) { return s.value("undo_steps", 0) == 1; }, 10s, "S X 2");
+  P = vec(s2["control"]["points"]);
+  double err = 0;
+  for (int v = 0; v < n; ++v) {
+    err = std::max(err, std::abs(P[3 * v] - (c.x() + 2 * (P0[3 * v] - c.x()))));
+    err = std::max({err, std::abs(P[3 * v + 1] - P0[3 * v + 1]), std::abs(P[3 * v + 2] - P0[3 * v + 2])});
+  }
+  EXPECT_LT(err, 1e-12);
+  // the panel's fields show the last scale, so Apply repeats it
+  EXPECT_EQ(s2["fields"]["scale"], json::array({2.0, 1.0, 1.0}));
+  const auto P1 = P;
+  for (const char* k : {"r", "z", "9", "0", "Return"}) xdo(std::string("key ") + k);
+  const json s3 = ed.wait_for([](const json& s) { return s.value("undo_steps", 0) == 2; }, 10s, "R Z 90");
+  P = vec(s3["control"]["points"]);
+  err = 0;
+  for (int v = 0; v < n; ++v) {  // (x, y) - c -> (-(y - cy), x - cx): counter-clockwise about +z
+    err = std::max(err, std::abs(P[3 * v] - (c.x() - (P1[3 * v + 1] - c.y()))));
+    err = std::max(err, std::abs(P[3 * v + 1] - (c.y() + (P1[3 * v] - c.x()))));
+    err = std::max(err, std::abs(P[3 * v + 2] - P1[3 * v + 2]));
+  }
+  EXPECT_LT(err, 1e-9);
+  const auto rot = vec(s3["fields"]["rotate"]);
+  EXPECT_NEAR(rot[0], 0.0, 1e-4);
+  EXPECT_NEAR(rot[1], 0.0, 1e-4);
+  EXPECT_NEAR(rot[2], 90.0, 1e-4) << "the rotate field shows the last rotation";
+  // Esc cancels: G, move the mouse, Esc: the points stay where they were
+  xdo("key g");
+  move_to(cx + 360, cy + 40);
+  xdo("key Escape");
+  std::this_thread::sleep_for(500ms);
+  const json s4 = ed.state();
+  EXPECT_EQ(vec(s4["control"]["points"]), P);
+  EXPECT_EQ(s4.value("undo_steps", 0), 2);
+}
