@@ -368,6 +368,7 @@ void App::frame() {
     last_state_write_ = glfwGetTime();
     write_state_file();
   }
+  if (options_.state_path.empty()) state_dirty_ = false;  // no snapshot to write: the change is drawn
   const double t_swap = glfwGetTime();
   glfwSwapBuffers(window_);
   // where this frame's time went (the status bar): the panels and input, the

@@ -14,6 +14,8 @@
 #include <vector>
 
 #ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -120,11 +122,17 @@ class Task {
     std::shared_ptr<State> state;
     std::jthread thread;
   };
-  // The worker (and the OpenMP team it starts, which inherits the nice value)
-  // yields the CPU to the UI thread and the GL driver's threads.
+  // The worker (and the OpenMP team it starts, whose threads inherit its
+  // policy) runs only when the UI thread and the GL driver's threads do not
+  // want the CPU (SCHED_IDLE; nice 19 where that is refused). The frame loop
+  // sleeps while nothing changes, so the bind has every core then, and a
+  // frame drawn during it is not slowed by it.
   static void lower_priority() {
 #ifdef __linux__
-    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+    sched_param param{};
+    param.sched_priority = 0;
+    if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) != 0)
+      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
 #endif
   }
   void reap() {

@@ -262,7 +262,7 @@ void App::draw_side_panel() {
     ImGui::SameLine();
     if (ImGui::RadioButton("Rotate (E)", gizmo_.mode == GizmoMode::Rotate)) gizmo_.mode = GizmoMode::Rotate;
     ImGui::SameLine();
-    if (ImGui::RadioButton("Scale (R)", gizmo_.mode == GizmoMode::Scale)) gizmo_.mode = GizmoMode::Scale;
+    if (ImGui::RadioButton("Scale (T)", gizmo_.mode == GizmoMode::Scale)) gizmo_.mode = GizmoMode::Scale;
     if (c.num_selected() > 0) {
       static_assert(sizeof(float) == 4);
       const glm::dvec3 centre = selection_centre();
@@ -528,7 +528,9 @@ void App::draw_popups() {
         {"Click / Shift / Ctrl-click", "select / add / toggle a point"},
         {"Drag on empty space", "box select (Shift adds, Ctrl toggles)"},
         {"A / Alt+A", "select all / none"},
-        {"W / E / R", "move / rotate / scale gizmo (Ctrl snaps)"},
+        {"W / E / T", "move / rotate / scale gizmo (Ctrl snaps)"},
+        {"G / R / S, then X/Y/Z, a number", "move / rotate / scale (Blender): axis lock, typed value; Enter, Esc"},
+        {"Numpad 1 / 3 / 7 (Ctrl: opposite), 5", "front / right / top view (orthographic), perspective on/off"},
         {"MMB / Alt+LMB", "orbit"},
         {"Shift+MMB / Alt+MMB", "pan"},
         {"Wheel / Ctrl+MMB / Alt+RMB", "zoom"},
@@ -541,7 +543,7 @@ void App::draw_popups() {
         {"Space, Left / Right", "play / pause, step a frame (Shift: start / end)"},
         {"O", "soft selection on / off"},
         {"Ctrl+B, Esc", "bind, cancel the bind or the drag"},
-        {"1-5", "FFD, MVC, harmonic, Green, vector field"},
+        {"1-6", "FFD, MVC, harmonic, Green, vector field, quad MVC"},
         {"Z / V", "wireframe / weight view"},
         {"F12", "screenshot"},
     };
