@@ -77,7 +77,11 @@ TEST(Fixes, IdleSleeps) {
 // bound without a "posed but not bound" warning.
 TEST(Fixes, VectorFieldOnFfdPose) {
   const fs::path dir = workdir("vf_ffd");
-  Editor ed(dir, {asset("default_mesh.obj"), "--method", "ffd"});
+  const std::string lattice = (dir / "lattice.obj").string();
+  const std::string cmd = std::string(CAGEDEFORM_BIN) + " lattice --mesh " + asset("default_mesh.obj") +
+                          " --dims 3x3x3 -o " + lattice + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  Editor ed(dir, {asset("default_mesh.obj"), lattice});
   const json s0 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("mode", "") == "ffd"; }, 120s,
                               "the lattice bound");
   std::this_thread::sleep_for(500ms);
