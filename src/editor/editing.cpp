@@ -1,0 +1,289 @@
+// The editor's edits of the control (selection, transforms, the undo
+// history), framing, export and the file browser's actions.
+#include "editor/app.hpp"
+#include <imgui.h>
+#include <omp.h>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+#include <tuple>
+#include "core/cage.hpp"
+#include "core/errors.hpp"
+#include "core/geometry.hpp"
+#include "core/io/mesh_io.hpp"
+#include "core/io/npy.hpp"
+#include "core/lattice.hpp"
+#include "core/resources.hpp"
+#include "editor/colormap.hpp"
+
+namespace cd::editor {
+namespace fs = std::filesystem;
+
+// ------------------------------------------------------------------ editing
+
+// In vector-field mode, the control under the strokes (the lattice when they
+// sit on an FFD pose), so the base the strokes start from is that pose.
+ControlState& App::active() { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
+const ControlState& App::active() const { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
+
+bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
+
+glm::dvec3 App::selection_centre() const {
+  const ControlState& c = active();
+  glm::dvec3 s(0.0);
+  int n = 0;
+  for (int i = 0; i < c.size(); ++i)
+    if (c.selected[i]) {
+      s += glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2));
+      ++n;
+    }
+  return n ? s / double(n) : s;
+}
+
+void App::selection_changed() {
+  control_colors_dirty_ = true;
+  mesh_colors_dirty_ = true;
+  state_dirty_ = true;
+}
+
+void App::select_all(bool on) {
+  if (!has_editable_control()) return;
+  auto& c = active();
+  std::fill(c.selected.begin(), c.selected.end(), on ? 1 : 0);
+  selection_changed();
+}
+
+void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre) {
+  auto& c = active();
+  std::vector<int> sel;
+  for (int i = 0; i < c.size(); ++i)
+    if (c.selected[i]) sel.push_back(i);
+  if (sel.empty()) return;
+  // soft selection: every point moves by its falloff weight's share
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(c.size());
+  if (ui_.soft_radius > 0.0f) {
+    w = soft_selection_weights(base, sel, ui_.soft_radius, static_cast<Falloff>(ui_.falloff));
+  } else {
+    for (int i : sel) w[i] = 1.0;
+  }
+  std::vector<int> edited;
+  for (int i = 0; i < c.size(); ++i) {
+    if (w[i] <= 0.0) continue;
+    const glm::dvec3 p(base(i, 0), base(i, 1), base(i, 2));
+    const glm::dvec3 q = p + w[i] * (T.apply(p, centre) - p);
+    c.posed.row(i) << q.x, q.y, q.z;
+    edited.push_back(i);
+  }
+  // symmetry: partners across the rest shape's mid-plane get the reflection
+  if (ui_.mirror) {
+    const double tol = 1e-4 * std::max(1e-12, bounding_box(c.rest->points).diagonal());
+    const MirrorMap map = find_mirror_pairs(c.rest->points, ui_.mirror_axis,
+                                            mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
+    mirror_edit(c.posed, map, edited);
+  }
+  control_positions_dirty_ = true;
+  deform_dirty_ = true;
+  state_dirty_ = true;
+}
+
+void App::push_edit(const MatrixX3d& before, std::string label) {
+  auto& c = active();
+  if (before.rows() == c.posed.rows() && before == c.posed) return;
+  push_history({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
+}
+
+std::size_t Edit::bytes() const {
+  std::size_t b = sizeof(Edit) + label.size() + std::size_t(before.size() + after.size()) * sizeof(double);
+  for (const auto* s : {strokes_before.get(), strokes_after.get()})
+    if (s)
+      for (const VfStroke& k : *s) b += sizeof(VfStroke) + k.steps.size() * sizeof(VfStep);
+  for (const auto* t : {track_before.get(), track_after.get()})
+    if (t) b += sizeof(KeyframeTrack) + t->keys().size() * (sizeof(Keyframe) + std::size_t(t->num_points()) * 3 * sizeof(double));
+  return b;
+}
+
+void App::push_history(Edit e) {
+  undo_.push_back(std::move(e));
+  redo_.clear();
+  // one cap for every kind of edit, in bytes; the newest edit always stays
+  std::size_t total = 0;
+  for (const Edit& x : undo_) total += x.bytes();
+  while (undo_.size() > 1 && total > kHistoryBytes) {
+    total -= undo_.front().bytes();
+    undo_.pop_front();
+  }
+  state_dirty_ = true;
+}
+
+void App::undo() {
+  while (!undo_.empty()) {
+    Edit e = std::move(undo_.back());
+    undo_.pop_back();
+    if (e.which == Which::Keys) {
+      track_ = *e.track_before;
+      ++track_edits_;
+      notify("Undid " + e.label + ".");
+      redo_.push_back(std::move(e));
+      state_dirty_ = true;
+      return;
+    }
+    if (e.which == Which::Mesh) {
+      if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices() || !e.strokes_before) continue;
+      // the snapshot holds while the base is the one it was taken on
+      const bool same_base = e.version == scene_.vf_base_serial;
+      vf_set_strokes(*e.strokes_before, same_base ? &e.before : nullptr);
+      redo_.push_back(std::move(e));
+      return;
+    }
+    auto& c = control(e.which);
+    if (e.version != c.version || c.posed.rows() != e.before.rows()) continue;  // stale
+    c.posed = e.before;
+    redo_.push_back(std::move(e));
+    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+    return;
+  }
+  notify("Nothing to undo.");
+}
+
+void App::redo() {
+  while (!redo_.empty()) {
+    Edit e = std::move(redo_.back());
+    redo_.pop_back();
+    if (e.which == Which::Keys) {
+      track_ = *e.track_after;
+      ++track_edits_;
+      notify("Redid " + e.label + ".");
+      undo_.push_back(std::move(e));
+      state_dirty_ = true;
+      return;
+    }
+    if (e.which == Which::Mesh) {
+      if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
+      const bool same_base = e.version == scene_.vf_base_serial;
+      vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
+      undo_.push_back(std::move(e));
+      return;
+    }
+    auto& c = control(e.which);
+    if (e.version != c.version || c.posed.rows() != e.after.rows()) continue;
+    c.posed = e.after;
+    undo_.push_back(std::move(e));
+    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+    return;
+  }
+  notify("Nothing to redo.");
+}
+
+void App::frame_selection(bool all) {
+  MatrixX3d pts;
+  const auto& c = active();
+  if (!all && has_editable_control() && c.num_selected() > 0) {
+    pts.resize(c.num_selected(), 3);
+    int k = 0;
+    for (int i = 0; i < c.size(); ++i)
+      if (c.selected[i]) pts.row(k++) = c.posed.row(i);
+  } else if (scene_.mesh) {
+    pts = scene_.deformed.cast<double>();
+    if (has_editable_control()) {
+      MatrixX3d both(pts.rows() + c.size(), 3);
+      both << pts, c.posed;
+      pts = both;
+    }
+  }
+  if (pts.rows() == 0) return;
+  const Box b = bounding_box(pts);
+  double r = 0.5 * b.diagonal();
+  if (pts.rows() == 1 || r < camera_.scene_radius * 0.05) r = camera_.scene_radius * 0.15;
+  camera_.frame(glm::dvec3(b.center().x(), b.center().y(), b.center().z()), r);
+  state_dirty_ = true;
+}
+
+// ------------------------------------------------------------------ export
+
+void App::export_obj(const std::string& path) {
+  if (!scene_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
+  // what a session replays: the control's deformation (in double: V_rest
+  // plus the displacement), then the strokes
+  MatrixX3d P;
+  bool layered = false;
+  if (binding_usable() && deform_bound(active(), P)) {
+    layered = !scene_.vf_strokes.empty();
+    if (layered) apply_strokes(P, scene_.vf_strokes);
+  } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
+    P = scene_.vf_positions;
+  } else {
+    P = scene_.deformed.cast<double>();
+    layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
+    if (layered) apply_strokes(P, scene_.vf_strokes);
+  }
+  write_obj(path, *scene_.mesh, P);
+  last_save_folder_ = fs::path(path).parent_path().string();
+  notify("Exported " + path +
+         (layered ? " with the " + std::to_string(scene_.vf_strokes.size()) + " vector-field strokes on top" : ""));
+}
+
+void App::export_weights(const std::string& path) {
+  if (!scene_.binding) throw InvalidInput("there are no weights to export yet; bind first.");
+  write_npy(path, scene_.binding->weights().cast<float>());
+  last_save_folder_ = fs::path(path).parent_path().string();
+  notify("Exported the " + std::to_string(scene_.binding->num_vertices) + " x " +
+         std::to_string(scene_.binding->num_controls) + " weights to " + path);
+}
+
+void App::open_browser(FilePurpose p) {
+  if (workflow_browser(p)) return;  // sessions, frame sequences
+  // open dialogs start where the user last opened a file; save dialogs where
+  // the user last saved one, else in the working folder (never in assets/)
+  const bool save = p == FilePurpose::ExportObj || p == FilePurpose::ExportWeights || p == FilePurpose::Screenshot ||
+                    p == FilePurpose::SaveSession || p == FilePurpose::ExportPosedControl;
+  const std::string folder = save ? last_save_folder_ : config_.last_folder;
+  const std::vector<std::string> meshes = {".obj", ".off", ".ply", ".stl"};
+  std::string stem = scene_.mesh ? fs::path(scene_.mesh->path).stem().string() : "mesh";
+  switch (p) {
+    case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenPose:
+      browser_.show("Open a pose: the cage or lattice in use, moved (OBJ)", p, false, folder, "", meshes);
+      break;
+    case FilePurpose::ExportObj:
+      browser_.show("Export the deformed mesh as OBJ", p, true, folder, stem + "_deformed.obj", {".obj"});
+      break;
+    case FilePurpose::ExportWeights:
+      browser_.show("Export the weights (.npy, #V by #C float32)", p, true, folder, stem + "_weights.npy", {".npy"});
+      break;
+    case FilePurpose::ExportPosedControl:
+      browser_.show("Export the posed cage or lattice (OBJ, as drawn: quads stay quads)", p, true, folder,
+                    stem + (active().rest && active().rest->is_lattice() ? "_lattice_posed.obj" : "_cage_posed.obj"),
+                    {".obj"});
+      break;
+    case FilePurpose::Screenshot:
+      browser_.show("Save a screenshot (PNG)", p, true, folder, "screenshot.png", {".png"});
+      break;
+    default: break;
+  }
+}
+
+void App::on_browser_chosen(FilePurpose p, const std::string& path) {
+  if (workflow_chosen(p, path)) return;
+  act("File", [&] {
+    switch (p) {
+      case FilePurpose::OpenMesh: open_files(path, ""); break;
+      case FilePurpose::OpenCage: open_cage(path); break;
+      case FilePurpose::OpenPose: open_pose(path); break;
+      case FilePurpose::ExportObj: export_obj(path); break;
+      case FilePurpose::ExportWeights: export_weights(path); break;
+      case FilePurpose::ExportPosedControl: export_posed_control(path); break;
+      case FilePurpose::Screenshot:
+        pending_capture_ = path;
+        last_save_folder_ = fs::path(path).parent_path().string();
+        break;
+      default: break;
+    }
+  });
+}
+
+}  // namespace cd::editor

@@ -1,0 +1,125 @@
+// The test hooks, apart from the frame loop: the --state-file snapshot (what
+// the editor holds and where things are on screen) and PNG screenshots.
+#include "editor/editor.hpp"
+#include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <stb_image_write.h>
+#include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <glm/gtc/type_ptr.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include "core/io/atomic_file.hpp"
+#include "core/resources.hpp"
+#include "editor/app.hpp"
+#include "editor/gl.hpp"
+
+namespace cd::editor {
+
+void App::capture(const std::string& path) {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  std::vector<unsigned char> px(static_cast<size_t>(w) * h * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+  std::vector<unsigned char> rgb(static_cast<size_t>(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < 3; ++k)
+        rgb[(static_cast<size_t>(y) * w + x) * 3 + k] = px[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + k];
+  // encode to memory, then write atomically
+  std::vector<unsigned char> png;
+  stbi_write_png_to_func(
+      [](void* ctx, void* data, int size) {
+        auto* out = static_cast<std::vector<unsigned char>*>(ctx);
+        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+      },
+      &png, w, h, 3, rgb.data(), w * 3);
+  if (png.empty()) throw IOError("cannot encode the screenshot " + path + ".");
+  write_file_atomically(
+      path, [&](std::ostream& os) { os.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); },
+      true);
+}
+
+void App::write_state_file() {
+  nlohmann::json j;
+  int wx = 0, wy = 0, ww = 0, wh = 0;
+  glfwGetWindowPos(window_, &wx, &wy);
+  glfwGetWindowSize(window_, &ww, &wh);
+  j["window_pos"] = {wx, wy};
+  j["window_size"] = {ww, wh};
+  const Viewport& vp = ui_.viewport;
+  j["viewport"] = {vp.x, vp.y, vp.w, vp.h};
+  const glm::dmat4 M = camera_.view_projection(vp);
+  std::vector<double> m(glm::value_ptr(M), glm::value_ptr(M) + 16);
+  j["view_projection"] = m;  // column-major
+  j["mode"] = mode_info(ui_.mode).method;
+  j["bound"] = binding_usable();
+  j["binding_method"] = scene_.binding ? scene_.binding->method : "";
+  j["binding_grid"] = scene_.binding ? scene_.binding_grid : 0;
+  j["bind_seconds"] = scene_.last_bind_seconds;
+  j["grid_field"] = {ui_.grid_field[0], ui_.grid_field[1]};
+  j["idle_waits"] = idle_waits_;
+  j["bind_running"] = binder_.running();
+  j["loading"] = loader_.running();
+  j["undo_steps"] = undo_.size();
+  j["redo_steps"] = redo_.size();
+  j["error"] = ui_.error_pending ? ui_.error_message : "";
+  j["gizmo_mode"] = int(gizmo_.mode);
+  j["ortho"] = camera_.ortho;
+  j["modal"] = int(modal_.kind);
+  j["fields"] = {{"rotate", {ui_.rotate_deg[0], ui_.rotate_deg[1], ui_.rotate_deg[2]}},
+                 {"scale", {ui_.scale[0], ui_.scale[1], ui_.scale[2]}}};
+  j["browser_open"] = browser_.visible();
+  if (has_editable_control()) {
+    const auto& c = active();
+    std::vector<double> pts(c.posed.data(), c.posed.data() + c.posed.size());
+    std::vector<double> rest(c.rest->points.data(), c.rest->points.data() + c.rest->points.size());
+    std::vector<double> scr;
+    for (int i = 0; i < c.size(); ++i) {
+      glm::dvec3 s(0.0);
+      camera_.project(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)), vp, s);
+      scr.insert(scr.end(), {s.x, s.y, s.z});
+    }
+    std::vector<int> sel;
+    for (int i = 0; i < c.size(); ++i)
+      if (c.selected[i]) sel.push_back(i);
+    j["control"] = {{"points", pts}, {"rest", rest}, {"screen", scr}, {"selected", sel}};
+    if (!sel.empty()) {
+      const glm::dvec3 cc = selection_centre();
+      glm::dvec3 s(0.0);
+      camera_.project(cc, vp, s);
+      nlohmann::json g;
+      g["centre"] = {s.x, s.y};
+      for (int a = 0; a < 3; ++a) {
+        const glm::dvec2 t = gizmo_.axis_tip(camera_, vp, cc, a);
+        g["tips"].push_back({t.x, t.y});
+      }
+      j["gizmo"] = g;
+    }
+  }
+  j["shader_dir"] = shader_dir_;
+  if (scene_.mesh) {
+    j["mesh_path"] = scene_.mesh->path;
+    // not while a drag runs: its JSON takes longer than the frame (a
+    // snapshot with it follows the release)
+    if (ui_.drag == UiState::Drag::None && !modal_.active()) {
+      std::vector<float> d(scene_.deformed.data(), scene_.deformed.data() + scene_.deformed.size());
+      j["deformed"] = d;
+    }
+  }
+  workflow_state(j);
+  const std::string text = j.dump();
+  try {
+    write_file_atomically(options_.state_path, [&](std::ostream& os) { os << text; });
+  } catch (const std::exception&) {
+  }
+}
+
+}  // namespace cd::editor
