@@ -84,6 +84,11 @@ void App::modal_end(bool confirm) {
   const char* names[] = {"", "Move", "Rotate", "Scale"};
   auto& c = active();
   if (confirm) {
+    // the keys typed in this frame count (Enter may arrive with the last digit)
+    const ImVec2 p = ImGui::GetIO().MousePos;
+    const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, glm::dvec2(p.x, p.y));
+    apply_transform(modal_.before, T, modal_.centre);
+    show_in_fields(T);
     push_edit(modal_.before, names[int(modal_.kind)]);
   } else {
     c.posed = modal_.before;
