@@ -117,8 +117,12 @@ void App::draw_timeline() {
       ImGui::SetTooltip(track_.empty() ? "Set a key first." : "One OBJ per frame from start to end; #### is the frame.");
     ImGui::EndDisabled();
   }
+  // the count where it fits whole (a narrow window has no room for it; the
+  // keys still show on the track)
+  char keys[32];
+  std::snprintf(keys, sizeof keys, "%zu keys", track_.keys().size());
   ImGui::SameLine();
-  ImGui::TextDisabled("%zu keys", track_.keys().size());
+  if (ImGui::GetContentRegionAvail().x >= ImGui::CalcTextSize(keys).x) ImGui::TextDisabled("%s", keys);
   ImGui::End();
 }
 

@@ -224,10 +224,11 @@ void App::draw_side_panel() {
   help_marker("Bind again whenever the method, its parameters or the cage change.");
   if (binder_.running()) {
     const double f = binder_.fraction();
-    char label[128];
+    // the stage on its own wrapped line: a centred bar label loses both ends
+    char label[64];
     const std::string st = binder_.stage();
-    std::snprintf(label, sizeof label, "%s %.0f%%  %.1fs", st.empty() ? bind_method_.c_str() : st.c_str(),
-                  f * 100.0, binder_.elapsed());
+    ImGui::TextWrapped("%s", st.empty() ? bind_method_.c_str() : st.c_str());
+    std::snprintf(label, sizeof label, "%.0f%%  %.1fs", f * 100.0, binder_.elapsed());
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(-80.0f * ui_.ui_scale, 0), label);
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(-1, 0))) cancel_bind();
@@ -295,7 +296,8 @@ void App::draw_side_panel() {
     } else {
       ImGui::TextWrapped("Click a point, Shift-click to add, Ctrl-click to toggle, drag a box on empty space, A for all.");
     }
-    ImGui::SetNextItemWidth(-90);
+    // room for the label and the help marker after it
+    ImGui::SetNextItemWidth(-(ImGui::CalcTextSize("soft radius (?)").x + 2.0f * ImGui::GetStyle().ItemSpacing.x));
     ImGui::SliderFloat("soft radius", &ui_.soft_radius, 0.0f, float(camera_.scene_radius), "%.3f");
     help_marker("Proportional editing: unselected points within this distance of the selection follow with a falloff (0: off).");
     if (ui_.soft_radius > 0.0f) {
