@@ -212,6 +212,7 @@ struct WorkflowUi {
   float fps = 24.0f;
   float export_button[2] = {0, 0};     // centre of "Export sequence..." (window pixels; tests)
   float auto_cage_button[2] = {0, 0};  // centre of "Make cage" (window pixels; tests)
+  float discard_button[2] = {0, 0};    // centre of "Discard and open" (window pixels; tests)
   // soft selection (UiState::soft_radius > 0 is on) and the mirror report
   float soft_radius_off = 0.0f;  // the radius O turns back on; 0: a fraction of the control's size
   std::uint64_t mirror_reported = 0;  // (control version, axis) whose pairing was reported

@@ -245,7 +245,8 @@ void App::workflow_state(json& j) const {
                   {"dirty", wf_.dirty},
                   {"recoveries", rec},
                   {"autosaved", autosaver_ ? autosaver_->last_written() : std::string()},
-                  {"replace_pending", pending_install_.has_value()}};
+                  {"replace_pending", pending_install_.has_value()},
+                  {"discard_button", {wf_.discard_button[0], wf_.discard_button[1]}}};
   json keys = json::array();
   for (const auto& k : track_.keys()) keys.push_back(k.frame);
   j["timeline"] = {{"frame", wf_.frame}, {"keys", keys}, {"playing", wf_.playing},
@@ -278,7 +279,14 @@ bool App::ask_before_replacing(const LoadedScene& loaded) {
     replace_confirmed_ = false;
     return false;
   }
-  if (!loaded.mesh || !scene_.mesh || !wf_.dirty) return false;
+  // a new mesh over unsaved changes, or a cage or lattice over a posed one
+  const bool mesh_over_changes = loaded.mesh && scene_.mesh && wf_.dirty;
+  bool over_pose = false;
+  if (!loaded.mesh && loaded.control) {
+    const ControlState& c = loaded.control_is_lattice ? scene_.lattice : scene_.cage;
+    over_pose = c.valid() && c.posed.rows() == c.rest->points.rows() && c.posed != c.rest->points;
+  }
+  if (!mesh_over_changes && !over_pose) return false;
   pending_install_ = loaded;
   state_dirty_ = true;
   return true;
@@ -292,9 +300,15 @@ void App::draw_replace_prompt() {
   ImGui::SetNextWindowPos(ImVec2(mv->Size.x * 0.5f, mv->Size.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
   const std::string doc = wf_.session_path.empty() ? "this untitled document" : fs::path(wf_.session_path).filename().string();
-  const std::string next = fs::path(pending_install_->mesh->path).filename().string();
-  ImGui::Text("The changes to %s are not saved.", doc.c_str());
-  ImGui::Text("Open %s anyway?", next.c_str());
+  const bool mesh = pending_install_->mesh != nullptr;
+  const std::string next = fs::path(mesh ? pending_install_->mesh->path : pending_install_->control_source).filename().string();
+  if (mesh) {
+    ImGui::Text("The changes to %s are not saved.", doc.c_str());
+    ImGui::Text("Open %s anyway?", next.c_str());
+  } else {
+    ImGui::Text("The %s in use is posed.", pending_install_->control_is_lattice ? "lattice" : "cage");
+    ImGui::Text("Open %s in its place? Its pose and its edits go.", next.c_str());
+  }
   ImGui::Spacing();
   const float w = 130 * ui_.ui_scale;
   bool proceed = false, cancel = false;
@@ -306,9 +320,14 @@ void App::draw_replace_prompt() {
     ImGui::SameLine();
   }
   if (ImGui::Button("Discard and open", ImVec2(w, 0))) {
-    if (autosaver_) autosaver_->mark_saved();  // the user gave these changes up
+    if (autosaver_ && mesh) autosaver_->mark_saved();  // the user gave these changes up
     proceed = true;
   }
+  const float bx = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x),
+              by = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
+  if (bx != wf_.discard_button[0] || by != wf_.discard_button[1]) state_dirty_ = true;  // the test hook sees it
+  wf_.discard_button[0] = bx;
+  wf_.discard_button[1] = by;
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(90 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) cancel = true;
   if (wf_.session_path.empty()) ImGui::TextDisabled("Cancel, then Ctrl+S, to save them first.");

@@ -132,8 +132,9 @@ TEST(Fixes, HarmonicGridRebinds) {
   EXPECT_EQ(s2.value("binding_grid", 0), 20);
 }
 
-// Opening another cage drops the old cage's edits: nothing to undo, and
-// Ctrl+Z leaves the new cage at rest.
+// Opening another cage over a posed one asks first; once the user agrees,
+// the old cage's edits are gone: nothing to undo, Ctrl+Z leaves the new cage
+// at rest.
 TEST(Fixes, NewCageDropsOldEdits) {
   const fs::path dir = workdir("new_cage");
   fs::copy_file(asset("default_cage.obj"), dir / "other_cage.obj");
@@ -146,6 +147,18 @@ TEST(Fixes, NewCageDropsOldEdits) {
   std::this_thread::sleep_for(200ms);
   xdo("type other_cage.obj");
   xdo("key Return");
+  // the cage in use is posed: the editor asks first, and keeps the pose meanwhile
+  const json sp = ed.wait_for([](const json& s) { return s["session"].value("replace_pending", false); }, 30s,
+                              "the question before the posed cage is replaced");
+  ASSERT_TRUE(sp["session"].value("replace_pending", false));
+  EXPECT_EQ(vec(sp["control"]["points"]), vec(s1["control"]["points"]));
+  const json sb = ed.wait_for([](const json& s) { return s["session"]["discard_button"][0].get<double>() > 0; }, 10s,
+                              "the question's buttons on screen");
+  std::this_thread::sleep_for(300ms);
+  const auto b = vec(ed.state()["session"]["discard_button"]);
+  auto [bx, by] = ed.screen(sp, b[0], b[1]);
+  move_to(bx, by);
+  xdo("click 1");
   const json s2 = ed.wait_for(
       [](const json& s) {
         return is_bound(s) && s.value("control_source", std::string()).find("other_cage.obj") != std::string::npos;
