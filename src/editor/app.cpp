@@ -90,23 +90,6 @@ bool is_lattice_file(const std::string& path) {
   return false;
 }
 
-// Area-weighted smooth normals in float (#V by 3).
-void compute_normals(const MatrixX3f& P, const MatrixX3i& F, MatrixX3f& N) {
-  N.setZero(P.rows(), 3);
-  for (int f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
-    const Eigen::Vector3f pa = P.row(a), pb = P.row(b), pc = P.row(c);
-    const Eigen::Vector3f n = (pb - pa).cross(pc - pa);
-    N.row(a) += n;
-    N.row(b) += n;
-    N.row(c) += n;
-  }
-  for (int v = 0; v < N.rows(); ++v) {
-    const float l = N.row(v).norm();
-    if (l > 0) N.row(v) /= l;
-  }
-}
-
 }  // namespace
 
 App::App(LaunchOptions options) : options_(std::move(options)) {}
@@ -117,6 +100,7 @@ App::~App() {
 
 void App::notify(std::string text, bool warning) {
   ui_.toasts.push_back({std::move(text), glfwGetTime() + (warning ? 8.0 : 4.0), warning});
+  redraw_frames_ = std::max(redraw_frames_, 2);
 }
 
 void App::error(std::string text) {
@@ -207,6 +191,29 @@ void App::open_cage(const std::string& path) {
   config_.add_recent(path);
 }
 
+void App::open_any(const std::string& path) {
+  if (fs::path(path).extension() == ".json") act("Open", [&] { open_session(path, false); });
+  else if (!scene_.mesh) act("Open", [&] { open_files(path, ""); });
+  else ui_.dropped_path = path;
+}
+
+void App::open_pose(const std::string& path) {
+  if (!has_editable_control()) throw InvalidInput("open a cage or a lattice before a pose of it (" + path + ").");
+  auto& c = active();
+  const MatrixX3d V = read_mesh(path).V;
+  if (V.rows() != c.size())
+    throw InvalidInput(path + " has " + std::to_string(V.rows()) + " vertices but the " +
+                       (c.rest->is_lattice() ? "lattice" : "cage") + " has " + std::to_string(c.size()) +
+                       "; a pose is the same cage or lattice with its points moved.");
+  const MatrixX3d before = c.posed;
+  c.posed = V;
+  push_edit(before, "Load pose");
+  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
+         fs::path(path).filename().string());
+  config_.add_recent(path);
+}
+
 void App::install_loaded(LoadedScene& loaded) {
   if (ask_before_replacing(loaded)) return;  // unsaved changes: the user decides first
   for (const auto& w : loaded.warnings) notify(w, true);
@@ -218,7 +225,7 @@ void App::install_loaded(LoadedScene& loaded) {
     scene_.mesh = loaded.mesh;
     scene_.mesh_name = fs::path(loaded.mesh->path).filename().string();
     scene_.deformed = loaded.mesh->V.cast<float>();
-    compute_normals(scene_.deformed, loaded.mesh->F, scene_.normals);
+    update_normals();
     mesh_topology_dirty_ = mesh_positions_dirty_ = true;
     const Box b = bounding_box(loaded.mesh->V);
     const double radius = 0.5 * b.diagonal();
@@ -247,10 +254,10 @@ void App::install_loaded(LoadedScene& loaded) {
       }
     }
   } else if (loaded.mesh) {
-    // no cage: offer one at once, starting with a bounding lattice on screen
+    // no cage: offer one at once; the method stays as it is until the user
+    // picks (a lattice at once only when FFD is the method asked for)
     ui_.prompt_no_cage = true;
-    make_lattice(false);
-    ui_.mode = Mode::Ffd;
+    if (ui_.mode == Mode::Ffd) make_lattice(false);
   }
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -267,6 +274,9 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   C.selected.assign(C.size(), 0);
   C.version++;
   C.source = std::move(source);
+  // edits of the old cage no longer apply
+  std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Cage; });
+  std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Cage; });
   control_topology_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -323,14 +333,15 @@ void App::set_mode(Mode m) {
 void App::cancel_bind() { binder_.cancel(); }
 
 void App::request_bind() {
-  if (ui_.mode == Mode::VectorField) {
-    cancel_bind();
-    return;
-  }
-  const Deformer* d = find_deformer(mode_info(ui_.mode).method);
+  // in vector-field mode: the control under the strokes, unless its binding
+  // is already there (the strokes then start from its pose)
+  const bool vf = ui_.mode == Mode::VectorField;
+  const Mode m = vf ? vf_under_ : ui_.mode;
+  if (vf && (m == Mode::VectorField || binding_fits(active(), active_which()))) return;
+  const Deformer* d = find_deformer(mode_info(m).method);
   if (!d) {
     cancel_bind();
-    notify(std::string(mode_info(ui_.mode).label) + " is not available in this build yet.", true);
+    notify(std::string(mode_info(m).label) + " is not available in this build yet.", true);
     return;
   }
   const ControlState& c = active();
@@ -338,12 +349,15 @@ void App::request_bind() {
   BindOptions opt;
   opt.grid = ui_.grid;
   opt.basis = ui_.basis == 0 ? "bernstein" : "bspline";
-  // leave a core to the UI thread
-  opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  // every core: the worker runs at the lowest priority, so the UI thread
+  // (and the GL driver's threads) still get the CPU the moment they need it,
+  // and the loop sleeps while nothing changes
+  opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   auto mesh = scene_.mesh;
   auto rest = c.rest;
   bind_which_ = active_which();
   bind_version_ = c.version;
+  bind_grid_ = m == Mode::Harmonic ? opt.grid : 0;
   bind_method_ = d->name();
   last_bind_error_.clear();
   binder_.start([d, mesh, rest, opt](Progress& p) {
@@ -396,6 +410,7 @@ void App::poll_tasks() {
       scene_.binding_which = bind_which_;
       scene_.binding_version = bind_version_;
       scene_.last_bind_seconds = r->seconds;
+      scene_.binding_grid = bind_grid_;
       deform_dirty_ = true;
       mesh_colors_dirty_ = true;
       state_dirty_ = true;
@@ -433,7 +448,7 @@ void App::update_deformation() {
         !wf_.playing)
       start_layering();
     const double t1 = glfwGetTime();
-    compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
+    update_normals();
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;
   } catch (const std::exception& e) {
     error(e.what());
@@ -441,6 +456,14 @@ void App::update_deformation() {
   ui_.deform_ms = (glfwGetTime() - t0) * 1000.0;
   mesh_positions_dirty_ = true;
   state_dirty_ = true;
+}
+
+void App::update_normals() {
+  if (normals_mesh_ != scene_.mesh) {
+    normals_.set_topology(scene_.mesh->F, scene_.mesh->num_vertices());
+    normals_mesh_ = scene_.mesh;
+  }
+  normals_.compute(scene_.deformed, scene_.normals);
 }
 
 void App::start_layering() {
@@ -468,7 +491,7 @@ void App::poll_layering() {
       r->value->rows() != scene_.mesh->num_vertices())
     return;
   scene_.deformed = r->value->cast<float>();
-  compute_normals(scene_.deformed, scene_.mesh->F, scene_.normals);
+  update_normals();
   deformed_layered_ = true;
   mesh_positions_dirty_ = state_dirty_ = true;
 }
@@ -480,12 +503,12 @@ void App::upload() {
     ++upload_count_;
     mesh_topology_dirty_ = false;
     mesh_positions_dirty_ = true;
+    mesh_colors_dirty_ = true;  // a new vertex count starts grey
   }
   if (mesh_positions_dirty_ && scene_.mesh) {
     renderer_->set_mesh_positions(scene_.deformed, scene_.normals);
     ++upload_count_;
     mesh_positions_dirty_ = false;
-    mesh_colors_dirty_ = true;
   }
   if (mesh_colors_dirty_ && ui_.weight_view && scene_.mesh) {
     mesh_colors_dirty_ = false;
@@ -552,243 +575,6 @@ void App::upload() {
     ++upload_count_;
     control_colors_dirty_ = false;
   }
-}
-
-// ------------------------------------------------------------------ editing
-
-ControlState& App::active() { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
-const ControlState& App::active() const { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
-
-bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
-
-glm::dvec3 App::selection_centre() const {
-  const ControlState& c = active();
-  glm::dvec3 s(0.0);
-  int n = 0;
-  for (int i = 0; i < c.size(); ++i)
-    if (c.selected[i]) {
-      s += glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2));
-      ++n;
-    }
-  return n ? s / double(n) : s;
-}
-
-void App::selection_changed() {
-  control_colors_dirty_ = true;
-  mesh_colors_dirty_ = true;
-  state_dirty_ = true;
-}
-
-void App::select_all(bool on) {
-  if (!has_editable_control()) return;
-  auto& c = active();
-  std::fill(c.selected.begin(), c.selected.end(), on ? 1 : 0);
-  selection_changed();
-}
-
-void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre) {
-  auto& c = active();
-  std::vector<int> sel;
-  for (int i = 0; i < c.size(); ++i)
-    if (c.selected[i]) sel.push_back(i);
-  if (sel.empty()) return;
-  // soft selection: every point moves by its falloff weight's share
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(c.size());
-  if (ui_.soft_radius > 0.0f) {
-    w = soft_selection_weights(base, sel, ui_.soft_radius, static_cast<Falloff>(ui_.falloff));
-  } else {
-    for (int i : sel) w[i] = 1.0;
-  }
-  std::vector<int> edited;
-  for (int i = 0; i < c.size(); ++i) {
-    if (w[i] <= 0.0) continue;
-    const glm::dvec3 p(base(i, 0), base(i, 1), base(i, 2));
-    const glm::dvec3 q = p + w[i] * (T.apply(p, centre) - p);
-    c.posed.row(i) << q.x, q.y, q.z;
-    edited.push_back(i);
-  }
-  // symmetry: partners across the rest shape's mid-plane get the reflection
-  if (ui_.mirror) {
-    const double tol = 1e-4 * std::max(1e-12, bounding_box(c.rest->points).diagonal());
-    const MirrorMap map = find_mirror_pairs(c.rest->points, ui_.mirror_axis,
-                                            mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
-    mirror_edit(c.posed, map, edited);
-  }
-  control_positions_dirty_ = true;
-  deform_dirty_ = true;
-  state_dirty_ = true;
-}
-
-void App::push_edit(const MatrixX3d& before, std::string label) {
-  auto& c = active();
-  if (before.rows() == c.posed.rows() && before == c.posed) return;
-  undo_.push_back({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
-  while (undo_.size() > 1000) undo_.pop_front();
-  redo_.clear();
-  state_dirty_ = true;
-}
-
-void App::undo() {
-  while (!undo_.empty()) {
-    Edit e = std::move(undo_.back());
-    undo_.pop_back();
-    if (e.which == Which::Keys) {
-      track_ = *e.track_before;
-      ++track_edits_;
-      notify("Undid " + e.label + ".");
-      redo_.push_back(std::move(e));
-      state_dirty_ = true;
-      return;
-    }
-    if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices() || !e.strokes_before) continue;
-      // the snapshot holds while the base is the one it was taken on
-      const bool same_base = e.version == scene_.vf_base_serial;
-      vf_set_strokes(*e.strokes_before, same_base ? &e.before : nullptr);
-      redo_.push_back(std::move(e));
-      return;
-    }
-    auto& c = control(e.which);
-    if (e.version != c.version || c.posed.rows() != e.before.rows()) continue;  // stale
-    c.posed = e.before;
-    redo_.push_back(std::move(e));
-    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
-    return;
-  }
-  notify("Nothing to undo.");
-}
-
-void App::redo() {
-  while (!redo_.empty()) {
-    Edit e = std::move(redo_.back());
-    redo_.pop_back();
-    if (e.which == Which::Keys) {
-      track_ = *e.track_after;
-      ++track_edits_;
-      notify("Redid " + e.label + ".");
-      undo_.push_back(std::move(e));
-      state_dirty_ = true;
-      return;
-    }
-    if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
-      const bool same_base = e.version == scene_.vf_base_serial;
-      vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
-      undo_.push_back(std::move(e));
-      return;
-    }
-    auto& c = control(e.which);
-    if (e.version != c.version || c.posed.rows() != e.after.rows()) continue;
-    c.posed = e.after;
-    undo_.push_back(std::move(e));
-    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
-    return;
-  }
-  notify("Nothing to redo.");
-}
-
-void App::frame_selection(bool all) {
-  MatrixX3d pts;
-  const auto& c = active();
-  if (!all && has_editable_control() && c.num_selected() > 0) {
-    pts.resize(c.num_selected(), 3);
-    int k = 0;
-    for (int i = 0; i < c.size(); ++i)
-      if (c.selected[i]) pts.row(k++) = c.posed.row(i);
-  } else if (scene_.mesh) {
-    pts = scene_.deformed.cast<double>();
-    if (has_editable_control()) {
-      MatrixX3d both(pts.rows() + c.size(), 3);
-      both << pts, c.posed;
-      pts = both;
-    }
-  }
-  if (pts.rows() == 0) return;
-  const Box b = bounding_box(pts);
-  double r = 0.5 * b.diagonal();
-  if (pts.rows() == 1 || r < camera_.scene_radius * 0.05) r = camera_.scene_radius * 0.15;
-  camera_.frame(glm::dvec3(b.center().x(), b.center().y(), b.center().z()), r);
-  state_dirty_ = true;
-}
-
-// ------------------------------------------------------------------ export
-
-void App::export_obj(const std::string& path) {
-  if (!scene_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
-  // what a session replays: the control's deformation (in double: V_rest
-  // plus the displacement), then the strokes
-  MatrixX3d P;
-  bool layered = false;
-  if (binding_usable() && deform_bound(active(), P)) {
-    layered = !scene_.vf_strokes.empty();
-    if (layered) apply_strokes(P, scene_.vf_strokes);
-  } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
-    P = scene_.vf_positions;
-  } else {
-    P = scene_.deformed.cast<double>();
-    layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
-    if (layered) apply_strokes(P, scene_.vf_strokes);
-  }
-  write_obj(path, *scene_.mesh, P);
-  last_save_folder_ = fs::path(path).parent_path().string();
-  notify("Exported " + path +
-         (layered ? " with the " + std::to_string(scene_.vf_strokes.size()) + " vector-field strokes on top" : ""));
-}
-
-void App::export_weights(const std::string& path) {
-  if (!scene_.binding) throw InvalidInput("there are no weights to export yet; bind first.");
-  write_npy(path, scene_.binding->weights().cast<float>());
-  last_save_folder_ = fs::path(path).parent_path().string();
-  notify("Exported the " + std::to_string(scene_.binding->num_vertices) + " x " +
-         std::to_string(scene_.binding->num_controls) + " weights to " + path);
-}
-
-void App::open_browser(FilePurpose p) {
-  if (workflow_browser(p)) return;  // sessions, frame sequences
-  // open dialogs start where the user last opened a file; save dialogs where
-  // the user last saved one, else in the working folder (never in assets/)
-  const bool save = p == FilePurpose::ExportObj || p == FilePurpose::ExportWeights || p == FilePurpose::Screenshot ||
-                    p == FilePurpose::SaveSession || p == FilePurpose::ExportPosedControl;
-  const std::string folder = save ? last_save_folder_ : config_.last_folder;
-  const std::vector<std::string> meshes = {".obj", ".off", ".ply", ".stl"};
-  std::string stem = scene_.mesh ? fs::path(scene_.mesh->path).stem().string() : "mesh";
-  switch (p) {
-    case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
-    case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
-    case FilePurpose::ExportObj:
-      browser_.show("Export the deformed mesh as OBJ", p, true, folder, stem + "_deformed.obj", {".obj"});
-      break;
-    case FilePurpose::ExportWeights:
-      browser_.show("Export the weights (.npy, #V by #C float32)", p, true, folder, stem + "_weights.npy", {".npy"});
-      break;
-    case FilePurpose::ExportPosedControl:
-      browser_.show("Export the posed cage or lattice (OBJ, as drawn: quads stay quads)", p, true, folder,
-                    stem + (active().rest && active().rest->is_lattice() ? "_lattice_posed.obj" : "_cage_posed.obj"),
-                    {".obj"});
-      break;
-    case FilePurpose::Screenshot:
-      browser_.show("Save a screenshot (PNG)", p, true, folder, "screenshot.png", {".png"});
-      break;
-    default: break;
-  }
-}
-
-void App::on_browser_chosen(FilePurpose p, const std::string& path) {
-  if (workflow_chosen(p, path)) return;
-  act("File", [&] {
-    switch (p) {
-      case FilePurpose::OpenMesh: open_files(path, ""); break;
-      case FilePurpose::OpenCage: open_cage(path); break;
-      case FilePurpose::ExportObj: export_obj(path); break;
-      case FilePurpose::ExportWeights: export_weights(path); break;
-      case FilePurpose::ExportPosedControl: export_posed_control(path); break;
-      case FilePurpose::Screenshot:
-        pending_capture_ = path;
-        last_save_folder_ = fs::path(path).parent_path().string();
-        break;
-      default: break;
-    }
-  });
 }
 
 }  // namespace cd::editor

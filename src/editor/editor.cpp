@@ -4,6 +4,7 @@
 #include "editor/editor.hpp"
 
 #include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <stb_image_write.h>
@@ -192,7 +193,8 @@ int App::run() {
   if (!options_.frame_log_path.empty()) {
     frame_log_ = std::fopen(options_.frame_log_path.c_str(), "w");
     if (!frame_log_) std::cerr << "warning: cannot write the frame log " << options_.frame_log_path << ".\n";
-    else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running\n");
+    else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running wait_ms "
+                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms\n");
   }
 
   // the scene: the given files, else the bundled default scene
@@ -244,9 +246,17 @@ int App::run() {
 }
 
 void App::frame() {
-  const bool busy = binder_.running() || loader_.running() || layer_task_.running() || ui_.drag != UiState::Drag::None ||
-                    glfwGetTime() - last_activity_ < 1.0 || !options_.screenshot_path.empty() ||
-                    !ui_.toasts.empty();
+  // Redraw only on change: while the user drags, plays or has just given
+  // input, frames run back to back (at most ~60 a second); while a task runs
+  // and nothing else moves, ten a second refresh its progress bar; otherwise
+  // the loop sleeps in glfwWaitEvents until an event or the next deadline
+  // (a message that expires, the autosave check).
+  const double now0 = glfwGetTime();
+  const bool tasks = binder_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
+                     sequence_task_.running();
+  const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < 0.3 ||
+                         !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
+  if (redraw_frames_ > 0) --redraw_frames_;
   // releases held back last frame go to ImGui now, before new events
   std::vector<DeferredRelease> releases = std::move(deferred_releases_);
   deferred_releases_.clear();
@@ -254,8 +264,18 @@ void App::frame() {
   for (const auto& r : releases) {
     ImGui_ImplGlfw_KeyCallback(window_, r.key, r.scancode, GLFW_RELEASE, r.mods);
   }
-  if (busy || !releases.empty()) glfwPollEvents();
-  else glfwWaitEventsTimeout(0.25);
+  double wait_ms = 0.0;
+  if (animating || !releases.empty()) {
+    glfwPollEvents();
+  } else {
+    double timeout = tasks ? 0.1 : 1e9;
+    for (const auto& t : ui_.toasts) timeout = std::min(timeout, std::max(0.0, t.until - now0) + 0.01);
+    if (autosaver_ && autosaver_->dirty()) timeout = std::min(timeout, 1.0);
+    if (timeout < 1e9) glfwWaitEventsTimeout(timeout);
+    else glfwWaitEvents();
+    wait_ms = (glfwGetTime() - now0) * 1000.0;
+  }
+  ++(wait_ms > 0 ? idle_waits_ : busy_frames_);
   const double t_start = glfwGetTime();
   const double interval = (t_start - last_frame_start_) * 1000.0;
   last_frame_start_ = t_start;
@@ -275,16 +295,18 @@ void App::frame() {
     std::vector<std::string> d = std::move(drops_);
     drops_.clear();
     if (d.size() >= 2) act("Open", [&] { open_files(d[0], d[1]); });
-    else if (!scene_.mesh) act("Open", [&] { open_files(d[0], ""); });
-    else ui_.dropped_path = d[0];
+    else open_any(d[0]);
   }
 
   poll_tasks();
   workflow_frame();
+  const double t_ui = glfwGetTime();
   draw_ui();
   handle_shortcuts();
   handle_viewport_input();
+  const double t_deform = glfwGetTime();
   update_deformation();
+  const double t_after_deform = glfwGetTime();
 
   // gizmo and box selection go under the panels
   if (has_editable_control() && active().num_selected() > 0 && ui_.drag != UiState::Drag::Box) {
@@ -300,14 +322,20 @@ void App::frame() {
   }
 
   ImGui::Render();
+  const std::uint64_t uploads_before = upload_count_;
+  const bool state_before = state_dirty_;
+  const double t_upload = glfwGetTime();
   upload();
+  const double t_scene = glfwGetTime();
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   glViewport(0, 0, fbw, fbh);
   glClearColor(0.10f, 0.105f, 0.115f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   render_scene();
+  const double t_imgui = glfwGetTime();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  const double t_rest = glfwGetTime();
 
   // screenshot mode: once the scene is loaded and bound, a few frames for the
   // layout to settle, then save and quit
@@ -332,24 +360,48 @@ void App::frame() {
     ui_.browser_was_visible = browser_.visible();
     state_dirty_ = true;
   }
-  if (!options_.state_path.empty() && state_dirty_) {
+  // the test hook's snapshot (the deformed mesh in JSON: milliseconds on a
+  // big mesh) at most ten times a second while a drag runs
+  const bool dragging = ui_.drag != UiState::Drag::None;
+  if (!options_.state_path.empty() && state_dirty_ && (!dragging || glfwGetTime() - last_state_write_ > 0.1)) {
     state_dirty_ = false;
+    last_state_write_ = glfwGetTime();
     write_state_file();
   }
+  if (options_.state_path.empty()) state_dirty_ = false;  // no snapshot to write: the change is drawn
+  const double t_swap = glfwGetTime();
   glfwSwapBuffers(window_);
+  // where this frame's time went (the status bar): the panels and input, the
+  // deformation (product and normals), the GPU upload, the scene's draw
+  // calls, ImGui's, and the swap (where llvmpipe rasterises)
+  {
+    FrameTimes& ft = ui_.times;
+    const double t_end = glfwGetTime();
+    ft.ui_ms = ((t_deform - t_ui) + (t_upload - t_after_deform)) * 1000.0;
+    ft.upload_ms = (t_scene - t_upload) * 1000.0;
+    ft.scene_ms = (t_imgui - t_scene) * 1000.0;
+    ft.imgui_ms = (t_rest - t_imgui) * 1000.0;
+    ft.swap_ms = (t_end - t_swap) * 1000.0;
+    ft.deform_ms = (t_after_deform - t_deform) * 1000.0;
+  }
+  // something changed without input (a result landed, a message came): one
+  // more frame, so ImGui's layout settles before the loop sleeps
+  if (upload_count_ != uploads_before || state_before) redraw_frames_ = std::max(redraw_frames_, 1);
   const double work = (glfwGetTime() - t_start) * 1000.0;
   ui_.work_ms = 0.9 * ui_.work_ms + 0.1 * work;
   ui_.frame_ms = interval;
   ui_.fps = 0.9 * ui_.fps + 0.1 * (interval > 0 ? 1000.0 / interval : 0.0);
   if (frame_log_) {
-    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d\n", frame_index_, interval, work, binder_.running() ? 1 : 0,
-                 loader_.running() ? 1 : 0, binder_.retiring());
+    const FrameTimes& t = ui_.times;
+    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f\n", frame_index_, interval, work,
+                 binder_.running() ? 1 : 0, loader_.running() ? 1 : 0, binder_.retiring(), wait_ms, t.ui_ms,
+                 t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
     std::fflush(frame_log_);
   }
   ++frame_index_;
   // at most ~60 frames a second when the driver does not wait for vsync
   const double spent = glfwGetTime() - t_start;
-  if (busy && spent < 1.0 / 60.0 && options_.screenshot_path.empty())
+  if (animating && spent < 1.0 / 60.0 && options_.screenshot_path.empty())
     std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / 60.0 - spent));
 }
 
@@ -374,7 +426,13 @@ void App::render_scene() {
   // drawn at half resolution and stretched; full resolution once it stops.
   const bool navigating = ui_.drag == UiState::Drag::Orbit || ui_.drag == UiState::Drag::Pan ||
                           ui_.drag == UiState::Drag::Dolly || ImGui::GetIO().MouseWheel != 0;
-  const int div = (renderer_->software() && navigating && binder_.running()) ? 2 : 1;
+  // The same while a gizmo drag or a G/R/S runs, when a full-resolution
+  // scene took longer than 20 ms to draw (llvmpipe on a big mesh).
+  const bool editing = ui_.drag == UiState::Drag::Gizmo || modal_.active();
+  const int div = (renderer_->software() && ((navigating && binder_.running()) ||
+                                             ((navigating || editing) && full_scene_ms_ > 20.0)))
+                      ? 2
+                      : 1;
   const int rw = std::max(1, w / div), rh = std::max(1, h / div);
   s.point_size /= float(div);
   // redraw the scene only when something it shows changed
@@ -393,268 +451,14 @@ void App::render_scene() {
     renderer_->present(x, y, w, h);
     last_scene_key_ = SceneKey{};
   }
-  if (!(key == last_scene_key_)) {
+  const double t0 = glfwGetTime();
+  const bool redraw = !(key == last_scene_key_);
+  if (redraw) {
     renderer_->draw(VP, V, w, h, rw, rh, s);
     last_scene_key_ = key;
   }
-  renderer_->present(x, y, w, h);
-}
-
-void App::capture(const std::string& path) {
-  int w = 0, h = 0;
-  glfwGetFramebufferSize(window_, &w, &h);
-  std::vector<unsigned char> px(static_cast<size_t>(w) * h * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
-  std::vector<unsigned char> rgb(static_cast<size_t>(w) * h * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < 3; ++k)
-        rgb[(static_cast<size_t>(y) * w + x) * 3 + k] = px[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + k];
-  // encode to memory, then write atomically
-  std::vector<unsigned char> png;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) {
-        auto* out = static_cast<std::vector<unsigned char>*>(ctx);
-        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
-      },
-      &png, w, h, 3, rgb.data(), w * 3);
-  if (png.empty()) throw IOError("cannot encode the screenshot " + path + ".");
-  write_file_atomically(
-      path, [&](std::ostream& os) { os.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); },
-      true);
-}
-
-void App::write_state_file() {
-  nlohmann::json j;
-  int wx = 0, wy = 0, ww = 0, wh = 0;
-  glfwGetWindowPos(window_, &wx, &wy);
-  glfwGetWindowSize(window_, &ww, &wh);
-  j["window_pos"] = {wx, wy};
-  j["window_size"] = {ww, wh};
-  const Viewport& vp = ui_.viewport;
-  j["viewport"] = {vp.x, vp.y, vp.w, vp.h};
-  const glm::dmat4 M = camera_.view_projection(vp);
-  std::vector<double> m(glm::value_ptr(M), glm::value_ptr(M) + 16);
-  j["view_projection"] = m;  // column-major
-  j["mode"] = mode_info(ui_.mode).method;
-  j["bound"] = binding_usable();
-  j["binding_method"] = scene_.binding ? scene_.binding->method : "";
-  j["bind_running"] = binder_.running();
-  j["loading"] = loader_.running();
-  j["undo_steps"] = undo_.size();
-  j["redo_steps"] = redo_.size();
-  j["error"] = ui_.error_pending ? ui_.error_message : "";
-  j["gizmo_mode"] = int(gizmo_.mode);
-  j["browser_open"] = browser_.visible();
-  if (has_editable_control()) {
-    const auto& c = active();
-    std::vector<double> pts(c.posed.data(), c.posed.data() + c.posed.size());
-    std::vector<double> rest(c.rest->points.data(), c.rest->points.data() + c.rest->points.size());
-    std::vector<double> scr;
-    for (int i = 0; i < c.size(); ++i) {
-      glm::dvec3 s(0.0);
-      camera_.project(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)), vp, s);
-      scr.insert(scr.end(), {s.x, s.y, s.z});
-    }
-    std::vector<int> sel;
-    for (int i = 0; i < c.size(); ++i)
-      if (c.selected[i]) sel.push_back(i);
-    j["control"] = {{"points", pts}, {"rest", rest}, {"screen", scr}, {"selected", sel}};
-    if (!sel.empty()) {
-      const glm::dvec3 cc = selection_centre();
-      glm::dvec3 s(0.0);
-      camera_.project(cc, vp, s);
-      nlohmann::json g;
-      g["centre"] = {s.x, s.y};
-      for (int a = 0; a < 3; ++a) {
-        const glm::dvec2 t = gizmo_.axis_tip(camera_, vp, cc, a);
-        g["tips"].push_back({t.x, t.y});
-      }
-      j["gizmo"] = g;
-    }
-  }
-  j["shader_dir"] = shader_dir_;
-  if (scene_.mesh) {
-    j["mesh_path"] = scene_.mesh->path;
-    std::vector<float> d(scene_.deformed.data(), scene_.deformed.data() + scene_.deformed.size());
-    j["deformed"] = d;
-  }
-  workflow_state(j);
-  const std::string text = j.dump();
-  try {
-    write_file_atomically(options_.state_path, [&](std::ostream& os) { os << text; });
-  } catch (const std::exception&) {
-  }
-}
-
-// ------------------------------------------------------------------ input
-
-void App::handle_shortcuts() {
-  std::vector<KeyEvent> keys = std::move(keys_);
-  keys_.clear();
-  ImGuiIO& io = ImGui::GetIO();
-  if (browser_.visible()) return;
-  for (const KeyEvent& k : keys) {
-    if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
-    const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
-    // application shortcuts work unless a text field has the keyboard
-    if (ctrl) {
-      if (io.WantTextInput) continue;
-      switch (k.key) {
-        case GLFW_KEY_Z: shift ? redo() : undo(); break;
-        case GLFW_KEY_Y: redo(); break;
-        case GLFW_KEY_E:
-          open_browser(alt     ? FilePurpose::ExportPosedControl
-                       : shift ? FilePurpose::ExportWeights
-                               : FilePurpose::ExportObj);
-          break;
-        // Ctrl+S and Ctrl+O (sessions) are taken by workflow_shortcut above.
-        case GLFW_KEY_O: open_browser(FilePurpose::OpenCage); break;
-        case GLFW_KEY_B: request_bind(); break;
-        case GLFW_KEY_Q: quit_ = true; break;
-        default: break;
-      }
-      continue;
-    }
-    if (io.WantCaptureKeyboard) continue;
-    switch (k.key) {
-      case GLFW_KEY_W: gizmo_.mode = GizmoMode::Translate; state_dirty_ = true; break;
-      case GLFW_KEY_E: gizmo_.mode = GizmoMode::Rotate; state_dirty_ = true; break;
-      case GLFW_KEY_R: gizmo_.mode = GizmoMode::Scale; state_dirty_ = true; break;
-      case GLFW_KEY_F: frame_selection(false); break;
-      case GLFW_KEY_HOME: frame_selection(true); break;
-      case GLFW_KEY_A: select_all(!alt); break;
-      case GLFW_KEY_Z: ui_.wireframe = !ui_.wireframe; break;
-      case GLFW_KEY_V: ui_.weight_view = !ui_.weight_view; mesh_colors_dirty_ = true; break;
-      case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
-      case GLFW_KEY_ESCAPE:
-        if (ui_.drag == UiState::Drag::Gizmo) {
-          active().posed = ui_.drag_before;
-          control_positions_dirty_ = deform_dirty_ = true;
-          gizmo_.end_drag();
-          ui_.drag = UiState::Drag::None;
-        } else if (binder_.running()) {
-          cancel_bind();
-        }
-        break;
-      case GLFW_KEY_1: case GLFW_KEY_2: case GLFW_KEY_3: case GLFW_KEY_4: case GLFW_KEY_5:
-      case GLFW_KEY_6:
-        set_mode(modes()[k.key - GLFW_KEY_1].mode);
-        break;
-      default: break;
-    }
-  }
-}
-
-void App::handle_viewport_input() {
-  ImGuiIO& io = ImGui::GetIO();
-  const Viewport& vp = ui_.viewport;
-  const glm::dvec2 m(io.MousePos.x, io.MousePos.y);
-  const bool in_vp = vp.contains(io.MousePos.x, io.MousePos.y);
-  const bool editable = has_editable_control();
-  auto& c = active();
-  const bool gizmo_on = editable && c.num_selected() > 0;
-  if (ui_.mode == Mode::VectorField && ui_.drag == UiState::Drag::None && vf_handle_input()) return;
-
-  // continue a drag that started in the viewport, wherever the mouse is now
-  if (ui_.drag != UiState::Drag::None) {
-    const glm::dvec2 d = m - ui_.last_mouse;
-    ui_.last_mouse = m;
-    switch (ui_.drag) {
-      case UiState::Drag::Orbit: camera_.orbit(d.x, d.y); state_dirty_ = true; break;
-      case UiState::Drag::Pan: camera_.pan(d.x, d.y, vp); state_dirty_ = true; break;
-      case UiState::Drag::Dolly: camera_.dolly((d.x - d.y) * 0.02); state_dirty_ = true; break;
-      case UiState::Drag::Gizmo: {
-        const GizmoTransform T = gizmo_.drag(camera_, vp, m, io.KeyCtrl);
-        apply_transform(ui_.drag_before, T, ui_.gizmo_centre);
-        break;
-      }
-      case UiState::Drag::Click:
-        if (glm::length(m - ui_.drag_start) > 4.0) ui_.drag = UiState::Drag::Box;
-        break;
-      default: break;
-    }
-    if (ui_.mode == Mode::VectorField && ui_.drag == UiState::Drag::Box) ui_.drag = UiState::Drag::Click;
-    const bool released = (ui_.drag == UiState::Drag::Gizmo || ui_.drag == UiState::Drag::Box ||
-                           ui_.drag == UiState::Drag::Click)
-                              ? !io.MouseDown[0]
-                              : (!io.MouseDown[0] && !io.MouseDown[1] && !io.MouseDown[2]);
-    if (released) {
-      if (ui_.drag == UiState::Drag::Gizmo) {
-        gizmo_.end_drag();
-        const char* names[] = {"Move", "Rotate", "Scale"};
-        push_edit(ui_.drag_before, names[int(gizmo_.mode)]);
-        deform_dirty_ = true;  // once more without the drag: the strokes go back on top
-      } else if (ui_.drag == UiState::Drag::Click || ui_.drag == UiState::Drag::Box) {
-        // pick: nearest point within 10 px (closest to the eye on ties); box: all inside
-        const bool shift = ui_.click_modifiers & 1, ctrl = ui_.click_modifiers & 2;
-        if (editable) {
-          std::vector<int> hits;
-          if (ui_.drag == UiState::Drag::Click) {
-            int best = -1;
-            double best_d = 10.0 * ui_.ui_scale, best_z = 2.0;
-            for (int i = 0; i < c.size(); ++i) {
-              glm::dvec3 s;
-              if (!camera_.project(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)), vp, s)) continue;
-              const double dd = glm::length(glm::dvec2(s) - m);
-              if (dd < best_d - 1.0 || (dd < best_d + 1.0 && s.z < best_z)) {
-                best = i;
-                best_d = std::min(dd, best_d);
-                best_z = s.z;
-              }
-            }
-            if (best >= 0) hits.push_back(best);
-          } else {
-            const glm::dvec2 lo = glm::min(ui_.drag_start, m), hi = glm::max(ui_.drag_start, m);
-            for (int i = 0; i < c.size(); ++i) {
-              glm::dvec3 s;
-              if (!camera_.project(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)), vp, s)) continue;
-              if (s.x >= lo.x && s.x <= hi.x && s.y >= lo.y && s.y <= hi.y && s.z > -1 && s.z < 1) hits.push_back(i);
-            }
-          }
-          if (!shift && !ctrl) std::fill(c.selected.begin(), c.selected.end(), 0);
-          for (int i : hits) c.selected[i] = ctrl ? !c.selected[i] : 1;
-          selection_changed();
-        }
-      }
-      ui_.drag = UiState::Drag::None;
-    }
-    return;
-  }
-
-  if (io.WantCaptureMouse || !in_vp) {
-    ui_.hovered = GizmoPart::None;
-    return;
-  }
-  ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, selection_centre(), m) : GizmoPart::None;
-  if (io.MouseWheel != 0) {
-    camera_.dolly(io.MouseWheel);
-    state_dirty_ = true;
-  }
-  auto start = [&](UiState::Drag d) {
-    ui_.drag = d;
-    ui_.drag_start = ui_.last_mouse = m;
-  };
-  if (ImGui::IsMouseClicked(0)) {
-    if (io.KeyAlt) {
-      start(UiState::Drag::Orbit);
-    } else if (ui_.hovered != GizmoPart::None) {
-      start(UiState::Drag::Gizmo);
-      ui_.gizmo_centre = selection_centre();
-      ui_.drag_before = c.posed;
-      gizmo_.begin_drag(ui_.hovered, camera_, vp, ui_.gizmo_centre, m);
-    } else {
-      start(UiState::Drag::Click);
-      ui_.click_modifiers = (io.KeyShift ? 1 : 0) | (io.KeyCtrl ? 2 : 0);
-    }
-  } else if (ImGui::IsMouseClicked(2)) {
-    start(io.KeyAlt ? UiState::Drag::Pan
-                    : io.KeyShift ? UiState::Drag::Pan : io.KeyCtrl ? UiState::Drag::Dolly : UiState::Drag::Orbit);
-  } else if (ImGui::IsMouseClicked(1) && io.KeyAlt) {
-    start(UiState::Drag::Dolly);
-  }
+  renderer_->present(x, y, w, h);  // llvmpipe rasterises here, when it reads the scene back
+  if (redraw && div == 1) full_scene_ms_ = (glfwGetTime() - t0) * 1000.0;
 }
 
 }  // namespace cd::editor

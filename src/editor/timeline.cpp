@@ -117,8 +117,12 @@ void App::draw_timeline() {
       ImGui::SetTooltip(track_.empty() ? "Set a key first." : "One OBJ per frame from start to end; #### is the frame.");
     ImGui::EndDisabled();
   }
+  // the count where it fits whole (a narrow window has no room for it; the
+  // keys still show on the track)
+  char keys[32];
+  std::snprintf(keys, sizeof keys, "%zu keys", track_.keys().size());
   ImGui::SameLine();
-  ImGui::TextDisabled("%zu keys", track_.keys().size());
+  if (ImGui::GetContentRegionAvail().x >= ImGui::CalcTextSize(keys).x) ImGui::TextDisabled("%s", keys);
   ImGui::End();
 }
 
@@ -143,9 +147,7 @@ void App::push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::stri
   e.label = std::move(label);
   e.track_before = std::move(before);
   e.track_after = std::make_shared<const KeyframeTrack>(track_);
-  undo_.push_back(std::move(e));
-  while (undo_.size() > 1000) undo_.pop_front();
-  redo_.clear();
+  push_history(std::move(e));
   ++track_edits_;
   state_dirty_ = true;
 }

@@ -203,4 +203,25 @@ inline void drag_gizmo_arrow(Editor& ed, const json& s, int axis, double px) {
   drag(gx, gy, int(std::lround(gx + px * dx / len)), int(std::lround(gy + px * dy / len)));
 }
 
+inline void move_to(int x, int y) {
+  xdo("mousemove " + std::to_string(x) + " " + std::to_string(y));
+  std::this_thread::sleep_for(250ms);
+}
+
+// The state once the default scene is bound and a few frames have settled
+// the layout (the panels' sizes, hence the viewport, move in the first ones).
+inline json settled_default_scene(Editor& ed) {
+  ed.wait_for(is_bound, 120s, "the default scene bound");
+  std::this_thread::sleep_for(300ms);
+  return ed.state();
+}
+
+// Clicks control point i and drags the gizmo's x arrow by px pixels; returns
+// the state after the edit landed on the history.
+inline json select_and_drag_x(Editor& ed, const json& s0, int i, double px, int undo_after) {
+  const json s1 = click_control_point(ed, s0, i);
+  drag_gizmo_arrow(ed, s1, 0, px);
+  return ed.wait_for([&](const json& s) { return s.value("undo_steps", 0) == undo_after; }, 10s, "the edit");
+}
+
 }  // namespace cd::editor_test
