@@ -683,4 +683,6 @@ AutoCage make_auto_cage(const Mesh& mesh, const AutoCageOptions& options, Progre
                     " offsets; try a larger --offset or more --target-vertices.");
 }
 
+bool cage_self_intersects(const MatrixX3d& V, const MatrixX3i& F) { return self_intersects(V, F); }
+
 }  // namespace cd

@@ -67,4 +67,10 @@ struct AutoCage {
 // a target below 8, SolverError when no attempt produced a valid cage.
 AutoCage make_auto_cage(const Mesh& mesh, const AutoCageOptions& options, Progress& progress);
 
+// True when two faces of the closed triangle cage (V #C by 3, F #T by 3)
+// that share no edge intersect (faces sharing a vertex: their opposite
+// edges are tested). The check of a generated cage, also used live while a
+// rest cage is edited.
+bool cage_self_intersects(const MatrixX3d& V, const MatrixX3i& F);
+
 }  // namespace cd
