@@ -8,6 +8,7 @@
 
 #include "app/cli_common.hpp"
 #include "app/commands.hpp"
+#include "app/deform_stack.hpp"
 #include "core/errors.hpp"
 #include "core/io/mesh_io.hpp"
 #include "core/io/npy.hpp"
@@ -19,9 +20,15 @@ struct DeformArgs {
   std::string mesh, cage, pose, method = "mvc", out, weights_out, basis = "bernstein";
   int grid = 64;
   bool stats = false;
+  StackArgs stack;  // parent levels and local cages
 };
 
 int run_deform(const DeformArgs& a) {
+  if (a.stack.any()) {
+    if (!a.weights_out.empty())
+      throw InvalidInput("--weights-out writes one cage's weights; drop it when giving --parent-cage or --local-cage.");
+    return run_deform_stack(a.mesh, a.cage, a.pose, a.method, a.grid, a.basis, a.stack, a.out, a.stats);
+  }
   const Deformer* method = find_deformer(a.method);
   if (!method) {
     std::string names;
@@ -106,6 +113,7 @@ const CommandRegistrar registrar("deform", [](CLI::App& app) -> std::function<in
   sub->add_flag("--stats", args->stats,
                 "Print one JSON line: read_s, bind_s, store_s, write_s, deform_ms (median of 11), "
                 "vertices, control_points, outside_vertices, outside_note, method");
+  add_stack_options(sub, args->stack);
   return [args] { return run_deform(*args); };
 });
 

@@ -50,6 +50,8 @@ int run_session(const SessionArgs& a) {
   std::pair<int, int> range{0, 0};
   if (!a.frames.empty()) range = parse_frames(a.frames);
   const Session s = load_session(a.session);
+  if (!a.frames.empty() && s.has_stack())
+    throw InvalidInput(a.session + " has several cages; keyframe export drives one cage, so drop --frames.");
   if (!a.frames.empty() && s.keyframes.empty())
     throw InvalidInput(a.session + " has no keyframes; set keys in the editor or drop --frames.");
   Progress progress;
@@ -72,6 +74,8 @@ int run_session(const SessionArgs& a) {
   if (a.stats) {
     stats["vertices"] = r.mesh.num_vertices();
     stats["control_points"] = r.rest.num_points();
+    stats["levels"] = s.levels.size() + 1;
+    stats["local_cages"] = s.local_cages.size();
     stats["method"] = s.method;
     stats["strokes"] = s.strokes.size();
     stats["keys"] = s.keyframes.keys().size();

@@ -12,12 +12,13 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/mesh_io.hpp"
 #include "core/lattice.hpp"
+#include "core/session_json.hpp"
 
 namespace cd {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
+namespace session_detail {
 
 json points_to_json(const MatrixX3d& P) {
   json a = json::array();
@@ -230,7 +231,21 @@ json migrate_v0(const json& j, const std::string& file) {
   return out;
 }
 
-}  // namespace
+json options_to_json(const BindOptions& o) {
+  return {{"grid", o.grid}, {"basis", o.basis}, {"prune_threshold", o.prune_threshold}, {"threads", o.threads}};
+}
+
+BindOptions options_from_json(const json& o, const std::string& file, const std::string& where) {
+  BindOptions b;
+  b.grid = int_field(o, "grid", b.grid, 1, 4096, file, where + ".grid");
+  b.basis = string_field(o, "basis", b.basis, file, where + ".basis");
+  b.prune_threshold = number_field(o, "prune_threshold", b.prune_threshold, file, where + ".prune_threshold");
+  b.threads = int_field(o, "threads", b.threads, 0, 4096, file, where + ".threads");
+  return b;
+}
+
+}  // namespace session_detail
+using namespace session_detail;
 
 json session_to_json(const Session& s, const std::string& session_path, bool absolute_paths) {
   json j;
@@ -243,12 +258,7 @@ json session_to_json(const Session& s, const std::string& session_path, bool abs
   control["rest"] = points_to_json(s.rest_points);
   control["posed"] = points_to_json(s.posed_points);
   j["control"] = control;
-  j["method"] = {{"name", s.method},
-                 {"options",
-                  {{"grid", s.bind_options.grid},
-                   {"basis", s.bind_options.basis},
-                   {"prune_threshold", s.bind_options.prune_threshold},
-                   {"threads", s.bind_options.threads}}}};
+  j["method"] = {{"name", s.method}, {"options", options_to_json(s.bind_options)}};
   json strokes = json::array();
   for (const VfStroke& st : s.strokes) strokes.push_back(stroke_to_json(st));
   j["vector_field"] = {{"strokes", strokes}};
@@ -258,6 +268,7 @@ json session_to_json(const Session& s, const std::string& session_path, bool abs
   j["keyframes"] = {{"interpolation", interpolation_name(s.keyframes.interpolation())},
                     {"keys", keys}};
   j["camera"] = s.camera.is_null() ? json::object() : s.camera;
+  stack_to_json(s, session_path, absolute_paths, j);
   return j;
 }
 
@@ -296,13 +307,7 @@ Session session_from_json(const json& j0, const std::string& file) {
     }
     const json& m = object_at(j, "method", file, "method");
     s.method = string_field(m, "name", "mvc", file, "method.name");
-    const json& o = object_at(m, "options", file, "method.options");
-    BindOptions& b = s.bind_options;
-    b.grid = int_field(o, "grid", b.grid, 1, 4096, file, "method.options.grid");
-    b.basis = string_field(o, "basis", b.basis, file, "method.options.basis");
-    b.prune_threshold = number_field(o, "prune_threshold", b.prune_threshold, file,
-                                     "method.options.prune_threshold");
-    b.threads = int_field(o, "threads", b.threads, 0, 4096, file, "method.options.threads");
+    s.bind_options = options_from_json(object_at(m, "options", file, "method.options"), file, "method.options");
     const json& vf = object_at(j, "vector_field", file, "vector_field");
     const json& st = array_field(vf, "strokes", file, "vector_field.strokes");
     for (std::size_t i = 0; i < st.size(); ++i)
@@ -320,6 +325,7 @@ Session session_from_json(const json& j0, const std::string& file) {
       s.keyframes.set_key(frame, points_from_json(keys[i]["points"], file, kw + ".points"));
     }
     if (const json* cam = field(j, "camera")) s.camera = *cam;
+    stack_from_json(j, file, s);
   } catch (const json::exception&) {
     bad(file, "a field has the wrong type");
   } catch (const InvalidInput& e) {
@@ -373,7 +379,27 @@ Session parse_session(const std::string& path, const std::string& text) {
   return session_from_json(j, path);
 }
 
+Control session_detail::load_session_control(const std::string& path, const std::string& kind,
+                                             const Deformer& method, const MatrixX3d& saved_rest,
+                                             bool rest_edited) {
+  Control rest = method.needs_lattice() || kind == "lattice" ? load_lattice(path) : load_cage(path);
+  if (rest_edited) {
+    if (saved_rest.rows() != rest.points.rows())
+      throw InvalidInput(path + " has " + std::to_string(rest.points.rows()) + " points but the session's edited rest has " +
+                         std::to_string(saved_rest.rows()) + "; restore the cage file the session was made with.");
+    rest.points = saved_rest;
+  } else if (saved_rest.rows() > 0) {
+    const double scale = std::max(1.0, rest.points.cwiseAbs().maxCoeff());
+    if (saved_rest.rows() != rest.points.rows() || (saved_rest - rest.points).cwiseAbs().maxCoeff() > 1e-6 * scale)
+      throw InvalidInput(path +
+                         " changed since the session was saved (its rest points differ); "
+                         "restore that file or re-pose and save the session again.");
+  }
+  return rest;
+}
+
 ReplayResult replay_session(const Session& s, Progress& progress) {
+  if (s.has_stack()) return replay_stack_session(s, progress);
   ReplayResult r;
   progress.set_stage("loading");
   r.mesh = read_mesh(s.mesh_path);
@@ -385,16 +411,7 @@ ReplayResult replay_session(const Session& s, Progress& progress) {
       throw InvalidInput("the session uses the unknown method " + quote_excerpt(s.method) + "; this build has " +
                          names + ".");
     }
-    r.rest = d->needs_lattice() || s.control_kind == "lattice" ? load_lattice(s.control_path)
-                                                               : load_cage(s.control_path);
-    if (s.rest_points.rows() > 0) {
-      const double scale = std::max(1.0, r.rest.points.cwiseAbs().maxCoeff());
-      if (s.rest_points.rows() != r.rest.points.rows() ||
-          (s.rest_points - r.rest.points).cwiseAbs().maxCoeff() > 1e-6 * scale)
-        throw InvalidInput(s.control_path +
-                           " changed since the session was saved (its rest points differ); "
-                           "restore that file or re-pose and save the session again.");
-    }
+    r.rest = load_session_control(s.control_path, s.control_kind, *d, s.rest_points, s.rest_edited);
     Control posed = r.rest;
     if (s.posed_points.rows() > 0) {
       if (s.posed_points.rows() != r.rest.points.rows())

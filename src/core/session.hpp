@@ -2,7 +2,7 @@
 // Project files ("sessions"): everything needed to reproduce an edit, as JSON
 // (nlohmann-json), plus the autosave/recovery copy.
 //
-// Format (version kSessionFormatVersion = 1), all paths relative to the
+// Format (version kSessionFormatVersion = 2), all paths relative to the
 // session file's folder, '/'-separated:
 //   { "format": "cagedeform-session", "format_version": 1,
 //     "mesh":    { "path": "bunny.obj" },
@@ -13,7 +13,19 @@
 //     "vector_field": { "strokes": [ { "tool": {kind, center, r_inner, r_outer, axis, pivot?},
 //                                      "steps": [ {"move": [x,y,z], "angle": a}, ... ] } ] },
 //     "keyframes": { "interpolation": "linear", "keys": [ {"frame": 1, "points": [[...]]} ] },
-//     "camera":  { ...opaque, written and read by the editor... } }
+//     "camera":  { ...opaque, written and read by the editor... },
+//     -- several cages (version 2, core/cage_stack.hpp; absent: one cage) --
+//     "control": { ..., "falloff": 0, "rest_edited": false },
+//     "levels": [ [ CAGE, ... ], ... ],   coarser levels above "control", coarsest first
+//     "local_cages": [ CAGE, ... ] }      cages beside "control" at its level
+//   CAGE = { "path", "kind": "cage" | "lattice", "method": "mvc", "options": {...},
+//            "falloff": 0.1, "rest": [[x,y,z], ...], "posed": [[x,y,z], ...],
+//            "rest_edited": false }
+// Every "posed" is the cage's own pose on its rest shape (rest + its own
+// edit); the points drawn are that plus the coarser levels' displacement. With
+// "rest_edited" the saved rest points replace the file's (a rest cage edited
+// in the editor); otherwise they must match the file.
+// Version 1 is version 2 without these fields.
 // Version 0 (before the format had a version) is read through a migration:
 //   { "mesh": "m.obj", "cage": "c.obj", "method": "mvc", "grid": 64, "basis": "bernstein",
 //     "pose": [[x,y,z], ...] }
@@ -24,6 +36,8 @@
 //   P = deform(bind(mesh, rest control, options), posed points)   (float, as the editor)
 //   then every vector-field stroke in order: cd::apply_strokes(P as double, strokes).
 // A session without control ("kind": "none") starts from the mesh's rest positions.
+// With levels or local cages: P = cd::stack_deform(cd::bind_stack(...)) in
+// double, then the strokes.
 //
 // Usage (editor):
 //   cd::Session s = cd::load_session(path);          // Open...
@@ -49,12 +63,24 @@
 
 namespace cd {
 
-inline constexpr int kSessionFormatVersion = 1;
+inline constexpr int kSessionFormatVersion = 2;
 // Limits on what a session file may hold: its size, the nesting of its arrays
 // and objects, and the frame numbers of its keys (and of --frames).
 inline constexpr std::uintmax_t kMaxSessionBytes = 64'000'000;
 inline constexpr int kMaxSessionDepth = 64;
 inline constexpr int kMaxFrameNumber = 1'000'000;
+
+// A cage of a parent level or a local cage (see the format above).
+struct SessionCage {
+  std::string path;  // as in memory (absolute or relative to the working folder)
+  std::string kind = "cage";  // "cage" or "lattice"
+  std::string method = "mvc";
+  BindOptions bind_options;
+  double falloff = 0.0;   // 0: global; > 0: local (cd::StackCage::falloff)
+  MatrixX3d rest_points;  // #C by 3 as bound; empty: the file's
+  MatrixX3d posed_points; // #C by 3, its own pose; empty: the rest
+  bool rest_edited = false;
+};
 
 struct Session {
   std::string mesh_path;     // as given in memory (absolute or relative to the working folder)
@@ -68,6 +94,12 @@ struct Session {
   KeyframeTrack keyframes;
   nlohmann::json camera = nlohmann::json::object();  // opaque, the editor's
   int loaded_version = kSessionFormatVersion;        // the version the file had (after load)
+  // Several cages: the control above is the finest level's first cage.
+  double control_falloff = 0.0;  // its blend width (0: global)
+  bool rest_edited = false;      // rest_points replace the control file's
+  std::vector<std::vector<SessionCage>> levels;  // coarser levels, coarsest first
+  std::vector<SessionCage> local_cages;          // beside the control
+  bool has_stack() const { return !levels.empty() || !local_cages.empty() || control_falloff > 0 || rest_edited; }
 };
 
 // JSON of s with paths made relative to the folder of session_path (absolute
