@@ -211,6 +211,7 @@ void App::install_loaded(LoadedScene& loaded) {
   if (loaded.mesh) {
     // a new mesh: controls, history and binding of the old one go
     scene_ = Scene{};
+    remove_parent_cage();
     undo_.clear();
     redo_.clear();
     scene_.mesh = loaded.mesh;
@@ -331,7 +332,7 @@ void App::request_bind() {
     notify(std::string(mode_info(ui_.mode).label) + " is not available in this build yet.", true);
     return;
   }
-  const ControlState& c = active();
+  const ControlState& c = bound_control();
   if (!scene_.mesh || !c.valid()) return;
   BindOptions opt;
   opt.grid = ui_.grid;
@@ -340,7 +341,7 @@ void App::request_bind() {
   opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
   auto mesh = scene_.mesh;
   auto rest = c.rest;
-  bind_which_ = active_which();
+  bind_which_ = bound_which();
   bind_version_ = c.version;
   bind_method_ = d->name();
   last_bind_error_.clear();
@@ -357,7 +358,9 @@ bool App::binding_fits(const ControlState& c, Which which) const {
          scene_.binding->num_vertices == (scene_.mesh ? scene_.mesh->num_vertices() : -1);
 }
 
-bool App::binding_usable() const { return ui_.mode != Mode::VectorField && binding_fits(active(), active_which()); }
+bool App::binding_usable() const {
+  return ui_.mode != Mode::VectorField && binding_fits(bound_control(), bound_which());
+}
 
 template <class Matrix>
 bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
@@ -410,12 +413,13 @@ void App::poll_tasks() {
 // ------------------------------------------------------------------ deform
 
 void App::update_deformation() {
+  levels_frame();
   if (!deform_dirty_ || !scene_.mesh) return;
   deform_dirty_ = false;
   const auto t0 = glfwGetTime();
   try {
     if (binding_usable()) {
-      deform_bound(active(), scene_.deformed);
+      deform_bound(bound_control(), scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
       scene_.deformed = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions.cast<float>()
@@ -444,7 +448,7 @@ void App::update_deformation() {
 void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
-  if (!(binding_usable() && deform_bound(active(), P))) P = scene_.deformed.cast<double>();
+  if (!(binding_usable() && deform_bound(bound_control(), P))) P = scene_.deformed.cast<double>();
   std::vector<VfStroke> strokes = scene_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
@@ -489,7 +493,7 @@ void App::upload() {
     mesh_colors_dirty_ = false;
     const int n = scene_.mesh->num_vertices();
     std::vector<float> w(n, 0.0f);
-    const ControlState& c = active();
+    const ControlState& c = bound_control();
     if (binding_usable()) {
       const Binding& b = *scene_.binding;
       std::vector<int> sel;
@@ -550,12 +554,13 @@ void App::upload() {
     ++upload_count_;
     control_colors_dirty_ = false;
   }
+  levels_upload();
 }
 
 // ------------------------------------------------------------------ editing
 
-ControlState& App::active() { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
-const ControlState& App::active() const { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
+ControlState& App::active() { return parent_editing() ? parent_ : bound_control(); }
+const ControlState& App::active() const { return parent_editing() ? parent_ : bound_control(); }
 
 bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
 
@@ -646,6 +651,11 @@ void App::undo() {
       redo_.push_back(std::move(e));
       return;
     }
+    if (e.which == Which::Rest) {
+      if (!rest_undo(e, false)) continue;  // stale
+      redo_.push_back(std::move(e));
+      return;
+    }
     auto& c = control(e.which);
     if (e.version != c.version || c.posed.rows() != e.before.rows()) continue;  // stale
     c.posed = e.before;
@@ -672,6 +682,11 @@ void App::redo() {
       if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
+      undo_.push_back(std::move(e));
+      return;
+    }
+    if (e.which == Which::Rest) {
+      if (!rest_undo(e, true)) continue;
       undo_.push_back(std::move(e));
       return;
     }
@@ -717,7 +732,7 @@ void App::export_obj(const std::string& path) {
   // plus the displacement), then the strokes
   MatrixX3d P;
   bool layered = false;
-  if (binding_usable() && deform_bound(active(), P)) {
+  if (binding_usable() && deform_bound(bound_control(), P)) {
     layered = !scene_.vf_strokes.empty();
     if (layered) apply_strokes(P, scene_.vf_strokes);
   } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
@@ -753,6 +768,7 @@ void App::open_browser(FilePurpose p) {
   switch (p) {
     case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
     case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenParentCage: browser_.show("Open the coarse cage", p, false, folder, "", meshes); break;
     case FilePurpose::ExportObj:
       browser_.show("Export the deformed mesh as OBJ", p, true, folder, stem + "_deformed.obj", {".obj"});
       break;
@@ -777,6 +793,7 @@ void App::on_browser_chosen(FilePurpose p, const std::string& path) {
     switch (p) {
       case FilePurpose::OpenMesh: open_files(path, ""); break;
       case FilePurpose::OpenCage: open_cage(path); break;
+      case FilePurpose::OpenParentCage: set_parent_cage(std::make_shared<Control>(load_cage(path)), path); break;
       case FilePurpose::ExportObj: export_obj(path); break;
       case FilePurpose::ExportWeights: export_weights(path); break;
       case FilePurpose::ExportPosedControl: export_posed_control(path); break;

@@ -27,6 +27,7 @@
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
+#include "editor/levels.hpp"
 #include "editor/renderer.hpp"
 #include "editor/task.hpp"
 
@@ -57,7 +58,8 @@ struct ControlState {
   int num_selected() const;
 };
 
-enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3 };  // Mesh: vector-field strokes; Keys: the timeline
+// Mesh: vector-field strokes; Keys: the timeline; Parent: the coarse cage; Rest: the fine cage's rest shape
+enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3, Parent = 4, Rest = 5 };
 
 struct Edit {
   Which which;
@@ -69,6 +71,10 @@ struct Edit {
   std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
   // Keys edits: the keyframe track before and after.
   std::shared_ptr<const KeyframeTrack> track_before, track_after;
+  // Rest edits (before/after: the rest points): the bindings of both rest
+  // shapes (undo needs no rebind) and the drawn points before and after.
+  std::shared_ptr<const Binding> binding_before, binding_after;
+  MatrixX3d posed_before, posed_after;
 };
 
 struct Scene {
@@ -272,12 +278,21 @@ class App {
   const ControlState& active() const;
   // the control edited (or, in vector-field mode, the one under the strokes)
   Which active_which() const {
+    if (parent_editing()) return Which::Parent;
+    return bound_which();
+  }
+  // the control the mesh is bound to (the fine level)
+  Which bound_which() const {
     const Mode m = ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode;
     return m == Mode::Ffd ? Which::Lattice : Which::Cage;
   }
+  ControlState& bound_control() { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
+  const ControlState& bound_control() const { return ui_.mode == Mode::Ffd ? scene_.lattice : scene_.cage; }
   Mode vf_under_ = Mode::Mvc;       // the mode whose deformation the strokes are applied to
   bool pending_vf_entry_ = false;   // a session opened in vector-field mode: enter it once bound
-  ControlState& control(Which w) { return w == Which::Cage ? scene_.cage : scene_.lattice; }
+  ControlState& control(Which w) {
+    return w == Which::Parent ? parent_ : w == Which::Cage ? scene_.cage : scene_.lattice;
+  }
   bool has_editable_control() const;
   glm::dvec3 selection_centre() const;
   void select_all(bool on);
@@ -432,6 +447,29 @@ class App {
   DocSnapshot doc_;
   std::uint64_t track_edits_ = 0;
   DocSnapshot take_snapshot() const;
+
+  // ---- the cage hierarchy (levels.cpp)
+  ControlState parent_;  // the coarse cage; invalid: one level
+  LevelsUi lv_;
+  bool parent_editing() const {
+    return lv_.parent_active && parent_.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+  }
+  void levels_frame();           // binds the coarse cage, moves the fine cage after coarse edits
+  void levels_draw_panel();      // the level selector
+  bool levels_shortcut(const KeyEvent& k);  // Page Up / Page Down: coarser / finer level
+  void levels_upload();          // the inactive level, faded
+  void levels_state(nlohmann::json& j) const;
+  void levels_to_session(Session& s) const;      // the coarse level, and the fine cage's own pose
+  void levels_apply_session(const Session& s);   // after apply_session's control and pose
+  void set_parent_cage(std::shared_ptr<const Control> cage, std::string source);
+  void remove_parent_cage();
+  void shift_fine_history(const MatrixX3d& delta);  // the fine cage's recorded poses follow the coarse one
+  // rest-shape editing of the fine cage (rest_mode.cpp)
+  void rest_mode_frame();        // drawn-point changes go into the rest shape; rebind and check on the worker
+  void rest_draw_panel();        // the toggle, the live findings, "Apply pose as rest"
+  bool rest_undo(Edit& e, bool redo);  // true when e was a rest edit (restored)
+  void apply_pose_as_rest_action();
+  void set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding);
 };
 
 }  // namespace cd::editor

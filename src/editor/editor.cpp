@@ -313,6 +313,7 @@ void App::frame() {
   // layout to settle, then save and quit
   if (frames_after_ready_ >= 0) {
     const bool ready = !loader_.running() && !binder_.running() && !pending_session_ && !pending_vf_entry_ &&
+                       !lv_.binder.running() && !lv_.checker.running() &&
                        (scene_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
       if (!scene_.mesh) exit_code_ = 1;
@@ -482,6 +483,7 @@ void App::write_state_file() {
     j["deformed"] = d;
   }
   workflow_state(j);
+  levels_state(j);
   const std::string text = j.dump();
   try {
     write_file_atomically(options_.state_path, [&](std::ostream& os) { os << text; });
@@ -497,7 +499,8 @@ void App::handle_shortcuts() {
   ImGuiIO& io = ImGui::GetIO();
   if (browser_.visible()) return;
   for (const KeyEvent& k : keys) {
-    if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
+    if (workflow_shortcut(k)) continue;
+    if (levels_shortcut(k)) continue;  // sessions, timeline, soft selection
     const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
     // application shortcuts work unless a text field has the keyboard
     if (ctrl) {

@@ -11,7 +11,7 @@
 namespace cd::editor {
 
 enum class FilePurpose { OpenMesh, OpenCage, ExportObj, ExportWeights, Screenshot, OpenSession, SaveSession,
-                         ExportSequence, ExportPosedControl };
+                         ExportSequence, ExportPosedControl, OpenParentCage };
 
 class FileBrowser {
  public:

@@ -417,6 +417,7 @@ Session App::make_session(const std::string& session_path, bool recovery) {
   s.camera = {{"target", vec3(camera_.target)}, {"distance", camera_.distance}, {"yaw", camera_.yaw},
               {"pitch", camera_.pitch},         {"fov_y", camera_.fov_y},       {"scene_radius", camera_.scene_radius},
               {"editor", editor}};
+  levels_to_session(s);
   return s;
 }
 
@@ -516,7 +517,7 @@ void App::apply_session(const Session& s) {
 
   ControlState& c = s.control_kind == "lattice" ? scene_.lattice : scene_.cage;
   if (c.valid() && s.control_kind != "none") {
-    if (s.rest_points.rows() > 0 &&
+    if (s.rest_points.rows() > 0 && !s.rest_edited &&
         (s.rest_points.rows() != c.rest->points.rows() ||
          (s.rest_points - c.rest->points).cwiseAbs().maxCoeff() >
              1e-6 * std::max(1.0, c.rest->points.cwiseAbs().maxCoeff())))
@@ -537,6 +538,7 @@ void App::apply_session(const Session& s) {
     camera_.fov_y = s.camera.value("fov_y", camera_.fov_y);
     camera_.scene_radius = s.camera.value("scene_radius", camera_.scene_radius);
   }
+  levels_apply_session(s);
   ui_.prompt_no_cage = false;
   // the strokes apply on top of the under mode's deformation: bind it first,
   // enter vector-field mode when the binding is there (workflow_frame)

@@ -76,14 +76,14 @@ void attrib(GLuint vao, GLuint buffer, GLuint location, int components) {
 Renderer::~Renderer() {
   if (!ready_) return;
   GLuint buffers[] = {mesh_pos_, mesh_nrm_, mesh_col_, mesh_ibo_, ctl_pos_, ctl_col_,
-                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_};
+                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_, gh_pos_};
   glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
   if (color_) glDeleteRenderbuffers(1, &color_);
   if (depth_) glDeleteRenderbuffers(1, &depth_);
   if (resolve_color_) glDeleteRenderbuffers(1, &resolve_color_);
-  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_};
+  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_, gh_vao_};
   glDeleteVertexArrays(static_cast<GLsizei>(std::size(vaos)), vaos);
   glDeleteProgram(mesh_prog_.id);
   glDeleteProgram(flat_prog_.id);
@@ -108,8 +108,9 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   glGenVertexArrays(1, &ctl_vao_edges_);
   glGenVertexArrays(1, &ctl_vao_points_);
   glGenVertexArrays(1, &ov_vao_);
+  glGenVertexArrays(1, &gh_vao_);
   GLuint* buffers[] = {&mesh_pos_, &mesh_nrm_, &mesh_col_, &mesh_ibo_, &ctl_pos_, &ctl_col_,
-                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_};
+                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_, &gh_pos_};
   for (GLuint* b : buffers) glGenBuffers(1, b);
   attrib(mesh_vao_, mesh_pos_, 0, 3);
   attrib(mesh_vao_, mesh_nrm_, 1, 3);
@@ -121,6 +122,7 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   attrib(ctl_vao_points_, ctl_col_, 1, 4);
   attrib(ov_vao_, ov_pos_, 0, 3);
   attrib(ov_vao_, ov_col_, 1, 4);
+  attrib(gh_vao_, gh_pos_, 0, 3);
   glBindVertexArray(0);
   ready_ = true;
   return true;
@@ -204,6 +206,12 @@ void Renderer::clear_control() {
   ctl_points_ = 0;
   ctl_edge_count_ = 0;
   ctl_face_count_ = 0;
+}
+
+void Renderer::set_ghost_lines(const std::vector<float>& xyz) {
+  glBindBuffer(GL_ARRAY_BUFFER, gh_pos_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
+  gh_count_ = static_cast<GLsizei>(xyz.size() / 3);
 }
 
 void Renderer::set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba) {
@@ -353,6 +361,23 @@ void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int 
     glDepthFunc(GL_LEQUAL);
     glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
     glDrawArrays(GL_POINTS, 0, ctl_points_);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  if (s.show_control && gh_count_ > 0) {
+    glUseProgram(flat_prog_.id);
+    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
+    glUniform1i(flat_prog_.loc("u_round_points"), 0);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
+    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
+    glUniform4f(flat_prog_.loc("u_color"), 0.80f, 0.80f, 0.86f, 0.28f);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(gh_vao_);
+    glDrawArrays(GL_LINES, 0, gh_count_);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }

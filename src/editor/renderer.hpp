@@ -45,6 +45,9 @@ class Renderer {
   void set_control_colors(const std::vector<float>& rgba);  // 4 floats per point
   void clear_control();
 
+  // Faded lines (the inactive cage level): pairs of world positions.
+  void set_ghost_lines(const std::vector<float>& xyz);
+
   // Extra translucent triangles (vector-field tool spheres), world positions.
   void set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba);
 
@@ -78,6 +81,9 @@ class Renderer {
   GLuint ctl_vao_edges_ = 0, ctl_vao_points_ = 0, ctl_pos_ = 0, ctl_col_ = 0, ctl_edge_ibo_ = 0,
          ctl_face_ibo_ = 0;
   GLsizei ctl_edge_count_ = 0, ctl_face_count_ = 0, ctl_points_ = 0;
+  // faded lines
+  GLuint gh_vao_ = 0, gh_pos_ = 0;
+  GLsizei gh_count_ = 0;
   // overlay
   GLuint ov_vao_ = 0, ov_pos_ = 0, ov_col_ = 0;
   GLsizei ov_count_ = 0;

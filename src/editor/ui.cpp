@@ -141,6 +141,7 @@ void App::draw_side_panel() {
       ImGui::SetTooltip("not available in this build yet");
   }
   ImGui::Spacing();
+  levels_draw_panel();
 
   // ---- parameters of the mode
   if (ui_.mode == Mode::Ffd) {

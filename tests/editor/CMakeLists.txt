@@ -8,7 +8,7 @@ if(NOT XVFB_RUN OR NOT XDOTOOL)
   return()
 endif()
 
-add_executable(editor_tests editor_tests.cpp project_tests.cpp)
+add_executable(editor_tests editor_tests.cpp project_tests.cpp levels_tests.cpp)
 target_include_directories(editor_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json PkgConfig::STB)
@@ -32,3 +32,7 @@ foreach(name SaveReplayOpen Recovery BadSession SoftSelection Keyframes AutoCage
             $<TARGET_FILE:editor_tests> --gtest_filter=Project.${name})
   set_tests_properties(editor.project.${name} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+add_test(NAME editor.levels.DragBothLevelsUndoTwiceSaveReplay
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+          $<TARGET_FILE:editor_tests> --gtest_filter=Levels.DragBothLevelsUndoTwiceSaveReplay)
+set_tests_properties(editor.levels.DragBothLevelsUndoTwiceSaveReplay PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

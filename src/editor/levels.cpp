@@ -1,0 +1,255 @@
+// The cage hierarchy in the editor (levels.hpp): the coarse cage's binding
+// of the fine cage's rest points, the fine cage following coarse edits by
+// displacement, the level selector, the faded inactive level, sessions.
+#include <imgui.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <limits>
+
+#include "core/cage.hpp"
+#include "core/errors.hpp"
+#include "editor/app.hpp"
+
+namespace cd::editor {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+}
+
+void App::set_parent_cage(std::shared_ptr<const Control> cage, std::string source) {
+  if (cage->is_lattice())
+    throw InvalidInput(source + " is an FFD lattice; the coarse level takes a closed cage.");
+  if (!scene_.cage.valid())
+    throw InvalidInput("open or make the fine cage first; the coarse cage moves its vertices.");
+  remove_parent_cage();
+  ControlState& P = parent_;
+  P.rest = std::move(cage);
+  P.posed = P.rest->points;
+  P.edges = polygon_edges(*P.rest);
+  P.selected.assign(P.size(), 0);
+  P.source = std::move(source);
+  lv_.ghost_dirty = true;
+  state_dirty_ = true;
+  notify("Coarse cage " + fs::path(P.source).filename().string() +
+         ": Page Up edits it, Page Down the fine cage; the mesh follows the fine cage.");
+}
+
+void App::remove_parent_cage() {
+  ControlState& fine = scene_.cage;
+  // the fine cage goes back to its own pose
+  if (parent_.valid() && fine.valid() && lv_.fine_version == fine.version && lv_.applied.rows() == fine.size()) {
+    fine.posed -= lv_.applied;
+    shift_fine_history(-lv_.applied);
+    control_positions_dirty_ = deform_dirty_ = true;
+  }
+  std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Parent; });
+  std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Parent; });
+  const std::uint64_t version = parent_.version + 1;  // never reused: bindings are keyed on it
+  parent_ = ControlState{};
+  parent_.version = version;
+  lv_.binder.cancel();
+  lv_.binding.reset();
+  lv_.bind_fine_version = lv_.bind_parent_version = kNone;
+  lv_.applied.resize(0, 3);
+  lv_.parent_posed_seen.resize(0, 3);
+  lv_.fine_version = fine.version;
+  if (lv_.parent_active) control_topology_dirty_ = true;
+  lv_.parent_active = false;
+  lv_.ghost_dirty = true;
+  state_dirty_ = true;
+}
+
+void App::shift_fine_history(const MatrixX3d& delta) {
+  const auto shift = [&](std::deque<Edit>& edits) {
+    for (Edit& e : edits) {
+      if (e.which == Which::Rest) {
+        if (e.posed_before.rows() == delta.rows()) e.posed_before += delta;
+        if (e.posed_after.rows() == delta.rows()) e.posed_after += delta;
+        continue;
+      }
+      if (e.which != Which::Cage || e.version != scene_.cage.version) continue;
+      if (e.before.rows() == delta.rows()) e.before += delta;
+      if (e.after.rows() == delta.rows()) e.after += delta;
+    }
+  };
+  shift(undo_);
+  shift(redo_);
+}
+
+void App::levels_frame() {
+  rest_mode_frame();
+  if (!parent_.valid()) return;
+  ControlState& fine = scene_.cage;
+  if (lv_.fine_version != fine.version) {
+    // a new fine cage: what the coarse cage applied belonged to the old one
+    lv_.fine_version = fine.version;
+    lv_.applied = MatrixX3d::Zero(fine.size(), 3);
+    lv_.binding.reset();
+    lv_.parent_posed_seen.resize(0, 3);
+  }
+  if (!fine.valid()) return;
+  if (auto r = lv_.binder.poll()) {
+    if (r->value) {
+      lv_.binding = r->value;
+      lv_.bound_fine_version = lv_.bind_fine_version;
+      lv_.bound_parent_version = lv_.bind_parent_version;
+      lv_.parent_posed_seen.resize(0, 3);  // apply the coarse pose now
+    } else {
+      error(r->error);
+    }
+  }
+  const bool fits = lv_.binding && lv_.bound_fine_version == fine.version &&
+                    lv_.bound_parent_version == parent_.version && lv_.binding->num_vertices == fine.size();
+  if (!fits) {
+    if (lv_.bind_fine_version == fine.version && lv_.bind_parent_version == parent_.version) return;  // running or failed
+    const Deformer* d = find_deformer(lv_.parent_method);
+    if (!d) d = find_deformer("mvc");
+    lv_.bind_fine_version = fine.version;
+    lv_.bind_parent_version = parent_.version;
+    auto points = std::make_shared<Mesh>();
+    points->V = fine.rest->points;
+    auto rest = parent_.rest;
+    lv_.binder.start([d, points, rest](Progress& p) {
+      omp_set_num_threads(1);  // a few hundred points: the UI thread keeps its cores
+      return d->bind(*points, *rest, {}, p);
+    });
+    return;
+  }
+  if (lv_.parent_posed_seen.rows() == parent_.posed.rows() && lv_.parent_posed_seen == parent_.posed) return;
+  lv_.parent_posed_seen = parent_.posed;
+  const Deformer* d = find_deformer(lv_.binding->method);
+  if (!d) return;
+  Control posed = *parent_.rest;
+  posed.points = parent_.posed;
+  MatrixX3f D;
+  d->displacement(*lv_.binding, posed, D);
+  const MatrixX3d now = D.cast<double>();
+  const MatrixX3d delta = now - lv_.applied;
+  fine.posed += delta;
+  shift_fine_history(delta);
+  lv_.applied = now;
+  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  lv_.ghost_dirty = true;
+}
+
+bool App::levels_shortcut(const KeyEvent& k) {
+  if (k.mods != 0 || (k.key != GLFW_KEY_PAGE_UP && k.key != GLFW_KEY_PAGE_DOWN)) return false;
+  if (!parent_.valid() || ui_.drag != UiState::Drag::None) return false;
+  const bool coarse = k.key == GLFW_KEY_PAGE_UP;
+  if (coarse != lv_.parent_active) {
+    lv_.parent_active = coarse;
+    control_topology_dirty_ = mesh_colors_dirty_ = true;
+    lv_.ghost_dirty = true;
+    state_dirty_ = true;
+  }
+  return true;
+}
+
+void App::levels_draw_panel() {
+  if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField || !scene_.cage.valid()) return;
+  ImGui::TextDisabled("LEVELS");
+  if (!parent_.valid()) {
+    if (ImGui::Button("Add coarse cage...")) open_browser(FilePurpose::OpenParentCage);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("A coarser cage that moves this cage's vertices; edit either level, in any order.");
+    ImGui::Spacing();
+    rest_draw_panel();
+    return;
+  }
+  const bool was = lv_.parent_active;
+  if (ImGui::RadioButton("Coarse", lv_.parent_active)) lv_.parent_active = true;
+  ImGui::SameLine();
+  ImGui::TextDisabled("PgUp");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Fine", !lv_.parent_active)) lv_.parent_active = false;
+  ImGui::SameLine();
+  ImGui::TextDisabled("PgDn");
+  if (was != lv_.parent_active) {
+    control_topology_dirty_ = mesh_colors_dirty_ = true;
+    lv_.ghost_dirty = true;
+    state_dirty_ = true;
+  }
+  ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(parent_.source).filename().string().c_str(), parent_.size(),
+                      lv_.binder.running() ? ", binding..." : "");
+  if (ImGui::Button("Remove coarse cage")) remove_parent_cage();
+  ImGui::Spacing();
+  rest_draw_panel();
+}
+
+void App::levels_upload() {
+  if (!renderer_) return;
+  const bool show = parent_.valid() && scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+  const ControlState* ghost = !show ? nullptr : parent_editing() ? &scene_.cage : &parent_;
+  static const MatrixX3d none;
+  const MatrixX3d& pts = ghost ? ghost->posed : none;
+  if (!lv_.ghost_dirty && lv_.ghost_seen.rows() == pts.rows() && lv_.ghost_seen == pts) return;
+  lv_.ghost_dirty = false;
+  lv_.ghost_seen = pts;
+  std::vector<float> xyz;
+  if (ghost) {
+    xyz.reserve(ghost->edges.size() * 6);
+    for (const auto& [a, b] : ghost->edges)
+      for (int v : {a, b})
+        for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(pts(v, k)));
+  }
+  renderer_->set_ghost_lines(xyz);
+  ++upload_count_;
+}
+
+void App::levels_state(nlohmann::json& j) const {
+  nlohmann::json l;
+  l["count"] = parent_.valid() ? 2 : 1;
+  l["active"] = parent_editing() ? "coarse" : "fine";
+  l["parent_bound"] = lv_.binding != nullptr && lv_.bound_parent_version == parent_.version &&
+                      lv_.bound_fine_version == scene_.cage.version && !lv_.binder.running();
+  if (parent_.valid()) l["parent_points"] = std::vector<double>(parent_.posed.data(), parent_.posed.data() + parent_.posed.size());
+  if (scene_.cage.valid())
+    l["fine_points"] = std::vector<double>(scene_.cage.posed.data(), scene_.cage.posed.data() + scene_.cage.posed.size());
+  l["rest_mode"] = lv_.rest_mode;
+  l["rest_outside"] = lv_.findings.outside_vertices;
+  l["rest_self_intersecting"] = lv_.findings.self_intersecting;
+  l["rest_checking"] = lv_.checker.running();
+  j["levels"] = l;
+}
+
+void App::levels_to_session(Session& s) const {
+  if (lv_.rest_edited && s.control_kind == "cage" && scene_.cage.valid()) s.rest_edited = true;
+  if (!parent_.valid() || s.control_kind != "cage" || s.posed_points.rows() != scene_.cage.size()) return;
+  SessionCage pc;
+  pc.path = parent_.source;
+  pc.method = lv_.parent_method;
+  pc.rest_points = parent_.rest->points;
+  pc.posed_points = parent_.posed;
+  s.levels = {{pc}};
+  // the session keeps the fine cage's own pose; the coarse part is replayed
+  if (lv_.fine_version == scene_.cage.version && lv_.applied.rows() == s.posed_points.rows())
+    s.posed_points -= lv_.applied;
+}
+
+void App::levels_apply_session(const Session& s) {
+  remove_parent_cage();
+  lv_.rest_edited = false;
+  if (!s.local_cages.empty() || s.control_falloff > 0)
+    notify("This session's local cages are replayed by `cagedeform session`; the editor shows its levels only.",
+           true);
+  if (s.rest_edited && scene_.cage.valid() && s.control_kind == "cage" && s.rest_points.rows() == scene_.cage.size())
+    set_fine_rest(s.rest_points, nullptr);  // the session's edited rest shape, rebound
+  if (s.levels.empty()) return;
+  if (s.levels.size() > 1 || s.levels.back().size() > 1)
+    notify("The editor shows one coarse cage; the session's other coarse levels are replayed by `cagedeform session`.",
+           true);
+  const SessionCage& pc = s.levels.back().front();
+  std::vector<std::string> warnings;
+  auto cage = std::make_shared<Control>(load_cage(pc.path, &warnings));
+  for (const auto& w : warnings) notify(w, true);
+  set_parent_cage(cage, pc.path);
+  lv_.parent_method = pc.method;
+  if (pc.posed_points.rows() == parent_.size()) parent_.posed = pc.posed_points;
+  // the fine cage holds its own pose: the coarse pose is added once bound
+  lv_.fine_version = scene_.cage.version;
+  lv_.applied = MatrixX3d::Zero(scene_.cage.size(), 3);
+}
+
+}  // namespace cd::editor

@@ -1,0 +1,167 @@
+// Editing the fine cage's rest shape (fitting the cage to the mesh before
+// posing): with "Edit rest shape" on, every change of the drawn points also
+// moves the rest points, the binding is recomputed on the worker (a new job
+// replaces the running one, so it keeps up with a drag) and core's
+// check_rest reports mesh vertices outside and self-intersection live. A
+// drag is one undoable rest edit; undo restores the previous rest shape and
+// its binding without a rebind. "Apply pose as rest" makes the cage's own
+// pose its rest shape.
+#include <imgui.h>
+
+#include "core/errors.hpp"
+#include "editor/app.hpp"
+
+namespace cd::editor {
+
+namespace {
+bool same(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() && a == b; }
+}  // namespace
+
+void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding) {
+  ControlState& c = scene_.cage;
+  auto rest = std::make_shared<Control>(*c.rest);
+  rest->points = points;
+  c.rest = rest;
+  const bool followed = lv_.fine_version == c.version;
+  c.version++;
+  if (followed) lv_.fine_version = c.version;  // the coarse displacement in the drawn points stays
+  lv_.rest_edited = true;
+  if (binding && binding->num_controls == c.size() && same(binding->rest.points, points)) {
+    scene_.binding = std::move(binding);
+    scene_.binding_which = Which::Cage;
+    scene_.binding_version = c.version;
+  } else {
+    request_bind();
+  }
+  auto mesh = scene_.mesh;
+  lv_.findings_version = c.version;
+  lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, c.version);
+  deform_dirty_ = control_positions_dirty_ = mesh_colors_dirty_ = state_dirty_ = true;
+  lv_.ghost_dirty = true;
+}
+
+void App::rest_mode_frame() {
+  ControlState& c = scene_.cage;
+  if (auto r = lv_.checker.poll()) {
+    if (r->value && r->tag == c.version) lv_.findings = *r->value;
+    state_dirty_ = true;
+  }
+  if (!lv_.rest_mode || !c.valid() || !scene_.mesh || ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField ||
+      parent_editing()) {
+    lv_.rest_seen = c.posed;
+    return;
+  }
+  if (lv_.rest_seen.rows() != c.posed.rows()) lv_.rest_seen = c.posed;
+  if (!same(c.posed, lv_.rest_seen)) {
+    if (!lv_.rest_pending) {
+      lv_.rest_pending = true;
+      lv_.rest_before = c.rest->points;
+      lv_.posed_before = lv_.rest_seen;
+      lv_.binding_before = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+    }
+    const MatrixX3d delta = c.posed - lv_.rest_seen;
+    lv_.rest_seen = c.posed;
+    set_fine_rest(c.rest->points + delta, nullptr);
+  }
+  if (lv_.rest_pending && ui_.drag == UiState::Drag::None) {
+    lv_.rest_pending = false;
+    // the gizmo recorded the drag as a pose edit: the rest edit replaces it
+    if (!undo_.empty() && undo_.back().which == Which::Cage) undo_.pop_back();
+    if (same(lv_.rest_before, c.rest->points)) return;  // cancelled
+    Edit e;
+    e.which = Which::Rest;
+    e.version = c.version;
+    e.before = lv_.rest_before;
+    e.after = c.rest->points;
+    e.label = "rest edit";
+    e.binding_before = lv_.binding_before;
+    e.posed_before = lv_.posed_before;
+    e.posed_after = c.posed;
+    undo_.push_back(std::move(e));
+    redo_.clear();
+    state_dirty_ = true;
+  }
+}
+
+bool App::rest_undo(Edit& e, bool redo) {
+  ControlState& c = scene_.cage;
+  // valid while the rest is the shape the edit left (undo) or started from (redo)
+  if (!c.valid() || !same(c.rest->points, redo ? e.before : e.after)) return false;
+  const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+  if (redo) {
+    if (now) e.binding_before = now;
+    set_fine_rest(e.after, e.binding_after);
+    if (e.posed_after.rows() == c.size()) c.posed = e.posed_after;
+  } else {
+    if (now) e.binding_after = now;
+    set_fine_rest(e.before, e.binding_before);
+    if (e.posed_before.rows() == c.size()) c.posed = e.posed_before;
+  }
+  lv_.rest_seen = c.posed;
+  lv_.rest_pending = false;
+  notify(std::string(redo ? "Redid " : "Undid ") + e.label + ".");
+  return true;
+}
+
+void App::apply_pose_as_rest_action() {
+  ControlState& c = scene_.cage;
+  if (!c.valid() || !scene_.mesh) throw InvalidInput("open a mesh and a cage first; there is no pose to apply.");
+  MatrixX3d applied = MatrixX3d::Zero(c.size(), 3);
+  if (parent_.valid() && lv_.fine_version == c.version && lv_.applied.rows() == c.size()) applied = lv_.applied;
+  const MatrixX3d rest = c.posed - applied;  // the cage's own pose
+  if (same(rest, c.rest->points)) {
+    notify("The cage is at its rest shape already.");
+    return;
+  }
+  Edit e;
+  e.which = Which::Rest;
+  e.before = c.rest->points;
+  e.after = rest;
+  e.label = "apply pose as rest";
+  e.binding_before = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+  e.posed_before = e.posed_after = c.posed;
+  set_fine_rest(rest, nullptr);
+  e.version = c.version;
+  undo_.push_back(std::move(e));
+  redo_.clear();
+  lv_.rest_seen = c.posed;
+  notify("The pose is the cage's rest shape now; the mesh is rebound to it.");
+}
+
+void App::rest_draw_panel() {
+  if (parent_editing() || !scene_.cage.valid()) return;
+  bool on = lv_.rest_mode;
+  if (ImGui::Checkbox("Edit rest shape", &on)) {
+    lv_.rest_mode = on;
+    lv_.rest_seen = scene_.cage.posed;
+    lv_.rest_pending = false;
+    if (on && scene_.mesh) {
+      auto mesh = scene_.mesh;
+      auto rest = scene_.cage.rest;
+      lv_.findings_version = scene_.cage.version;
+      lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, scene_.cage.version);
+    }
+    state_dirty_ = true;
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Moves change the cage's rest shape (fit it to the mesh before posing);\n"
+                      "the binding is recomputed as you edit.");
+  if (lv_.rest_mode) {
+    if (lv_.checker.running()) {
+      ImGui::TextDisabled("checking the rest cage...");
+    } else {
+      const std::string text = lv_.findings.summary();
+      if (text.empty()) ImGui::TextDisabled("The rest cage encloses the mesh and does not cross itself.");
+      else {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+        ImGui::TextWrapped("%s", text.c_str());
+        ImGui::PopStyleColor();
+      }
+    }
+  }
+  if (ImGui::Button("Apply pose as rest")) act("Apply pose as rest", [&] { apply_pose_as_rest_action(); });
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The cage's pose becomes its rest shape; the mesh is rebound to it.");
+  ImGui::Spacing();
+}
+
+}  // namespace cd::editor
