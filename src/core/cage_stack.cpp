@@ -183,6 +183,16 @@ void points_displacement(const PointsBinding& pb, const CageStack& stack,
   MatrixX3f Dc;
   for (int k = 0; k < static_cast<int>(pb.levels.size()); ++k) {
     const PointsBinding::Level& L = pb.levels[k];
+    // One cage with full weight at every point (a global level): its
+    // displacement as it is, no blend (the per-frame path of a hierarchy).
+    if (L.cages.size() == 1 && static_cast<int>(L.cages[0].rows.size()) == pb.num_points &&
+        std::all_of(L.cages[0].beta.begin(), L.cages[0].beta.end(), [](double b) { return b == 1.0; })) {
+      const StackCage& cage = stack.levels[k][0];
+      const Control posed = with_points(cage.rest, cage.rest.points + cage_disp[k][0]);
+      cage.method->displacement(L.cages[0].binding, posed, Dc);
+      coarser = Dc.cast<double>();
+      continue;
+    }
     MatrixX3d Dk = MatrixX3d::Zero(pb.num_points, 3);
     for (std::size_t c = 0; c < L.cages.size(); ++c) {
       const PointsBinding::CageRows& cr = L.cages[c];
