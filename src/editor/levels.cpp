@@ -135,6 +135,25 @@ void App::levels_frame() {
 }
 
 bool App::levels_shortcut(const KeyEvent& k) {
+  // Ctrl+R: rest-shape editing of the fine cage on or off
+  if (k.key == GLFW_KEY_R && k.mods == GLFW_MOD_CONTROL) {
+    if (!scene_.cage.valid() || ui_.drag != UiState::Drag::None || ui_.mode == Mode::Ffd ||
+        ui_.mode == Mode::VectorField)
+      return false;
+    lv_.rest_mode = !lv_.rest_mode;
+    lv_.rest_seen = scene_.cage.posed;
+    lv_.rest_pending = false;
+    if (lv_.rest_mode && scene_.mesh) {
+      auto mesh = scene_.mesh;
+      auto rest = scene_.cage.rest;
+      lv_.findings_version = scene_.cage.version;
+      lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, scene_.cage.version);
+    }
+    notify(lv_.rest_mode ? "Editing the rest shape: moves fit the cage to the mesh (Ctrl+R to pose again)."
+                         : "Posing the cage.");
+    state_dirty_ = true;
+    return true;
+  }
   if (k.mods != 0 || (k.key != GLFW_KEY_PAGE_UP && k.key != GLFW_KEY_PAGE_DOWN)) return false;
   if (!parent_.valid() || ui_.drag != UiState::Drag::None) return false;
   const bool coarse = k.key == GLFW_KEY_PAGE_UP;

@@ -131,18 +131,9 @@ void App::apply_pose_as_rest_action() {
 void App::rest_draw_panel() {
   if (parent_editing() || !scene_.cage.valid()) return;
   bool on = lv_.rest_mode;
-  if (ImGui::Checkbox("Edit rest shape", &on)) {
-    lv_.rest_mode = on;
-    lv_.rest_seen = scene_.cage.posed;
-    lv_.rest_pending = false;
-    if (on && scene_.mesh) {
-      auto mesh = scene_.mesh;
-      auto rest = scene_.cage.rest;
-      lv_.findings_version = scene_.cage.version;
-      lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, scene_.cage.version);
-    }
-    state_dirty_ = true;
-  }
+  if (ImGui::Checkbox("Edit rest shape", &on)) levels_shortcut({GLFW_KEY_R, GLFW_MOD_CONTROL});
+  ImGui::SameLine();
+  ImGui::TextDisabled("Ctrl+R");
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Moves change the cage's rest shape (fit it to the mesh before posing);\n"
                       "the binding is recomputed as you edit.");

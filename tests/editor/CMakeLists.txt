@@ -36,3 +36,7 @@ add_test(NAME editor.levels.DragBothLevelsUndoTwiceSaveReplay
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Levels.DragBothLevelsUndoTwiceSaveReplay)
 set_tests_properties(editor.levels.DragBothLevelsUndoTwiceSaveReplay PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME editor.levels.EditRestShapeRebindsLiveAndUndoes
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+          $<TARGET_FILE:editor_tests> --gtest_filter=Levels.EditRestShapeRebindsLiveAndUndoes)
+set_tests_properties(editor.levels.EditRestShapeRebindsLiveAndUndoes PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
