@@ -104,8 +104,10 @@ struct StackBinding {
 };
 
 // Binds every level (coarse to fine) and the mesh. Throws InvalidInput for an
-// empty stack, a cage without a method, a local lattice, or a pose whose point
-// count differs from its rest; SolverError and Cancelled from the methods.
+// empty stack or level, a cage without a method, a method that does not fit
+// the control (FFD needs a lattice, the others a cage), a negative falloff, or
+// a pose whose point count differs from its rest; SolverError and Cancelled
+// from the methods. A local lattice's domain is its box.
 StackBinding bind_stack(const CageStack& stack, const Mesh& mesh, Progress& progress);
 
 // The displacement of every cage (levels x cages, each #C by 3): the coarser

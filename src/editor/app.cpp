@@ -212,6 +212,8 @@ void App::install_loaded(LoadedScene& loaded) {
     // a new mesh: controls, history and binding of the old one go
     scene_ = Scene{};
     remove_parent_cage();
+    lv_.kept_locals.clear();  // a session's local cages belong to its mesh
+    lv_.kept_falloff = 0.0;
     undo_.clear();
     redo_.clear();
     scene_.mesh = loaded.mesh;

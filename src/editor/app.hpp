@@ -71,10 +71,8 @@ struct Edit {
   std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
   // Keys edits: the keyframe track before and after.
   std::shared_ptr<const KeyframeTrack> track_before, track_after;
-  // Rest edits (before/after: the rest points): the bindings of both rest
-  // shapes (undo needs no rebind) and the drawn points before and after.
-  std::shared_ptr<const Binding> binding_before, binding_after;
-  MatrixX3d posed_before, posed_after;
+  // Rest edits: before/after are the rest points, version names their
+  // RestExtra in LevelsUi::rest_extras (bindings and drawn points).
 };
 
 struct Scene {

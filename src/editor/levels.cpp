@@ -57,6 +57,8 @@ void App::remove_parent_cage() {
   lv_.fine_version = fine.version;
   if (lv_.parent_active) control_topology_dirty_ = true;
   lv_.parent_active = false;
+  lv_.kept_levels.clear();
+  lv_.kept_siblings.clear();
   lv_.ghost_dirty = true;
   state_dirty_ = true;
 }
@@ -65,8 +67,10 @@ void App::shift_fine_history(const MatrixX3d& delta) {
   const auto shift = [&](std::deque<Edit>& edits) {
     for (Edit& e : edits) {
       if (e.which == Which::Rest) {
-        if (e.posed_before.rows() == delta.rows()) e.posed_before += delta;
-        if (e.posed_after.rows() == delta.rows()) e.posed_after += delta;
+        const auto it = lv_.rest_extras.find(e.version);
+        if (it == lv_.rest_extras.end()) continue;
+        if (it->second.posed_before.rows() == delta.rows()) it->second.posed_before += delta;
+        if (it->second.posed_after.rows() == delta.rows()) it->second.posed_after += delta;
         continue;
       }
       if (e.which != Which::Cage || e.version != scene_.cage.version) continue;
@@ -235,13 +239,20 @@ void App::levels_state(nlohmann::json& j) const {
 
 void App::levels_to_session(Session& s) const {
   if (lv_.rest_edited && s.control_kind == "cage" && scene_.cage.valid()) s.rest_edited = true;
+  if (s.control_kind == "cage") {
+    s.local_cages = lv_.kept_locals;
+    s.control_falloff = lv_.kept_falloff;
+    s.levels = lv_.kept_levels;
+  }
   if (!parent_.valid() || s.control_kind != "cage" || s.posed_points.rows() != scene_.cage.size()) return;
   SessionCage pc;
   pc.path = parent_.source;
   pc.method = lv_.parent_method;
   pc.rest_points = parent_.rest->points;
   pc.posed_points = parent_.posed;
-  s.levels = {{pc}};
+  std::vector<SessionCage> level{pc};
+  level.insert(level.end(), lv_.kept_siblings.begin(), lv_.kept_siblings.end());
+  s.levels.push_back(std::move(level));
   // the session keeps the fine cage's own pose; the coarse part is replayed
   if (lv_.fine_version == scene_.cage.version && lv_.applied.rows() == s.posed_points.rows())
     s.posed_points -= lv_.applied;
@@ -251,24 +262,32 @@ void App::levels_apply_session(const Session& s) {
   remove_parent_cage();
   lv_.rest_edited = false;
   if (!s.local_cages.empty() || s.control_falloff > 0)
-    notify("This session's local cages are replayed by `cagedeform session`; the editor shows its levels only.",
+    notify("This session's local cages are kept and replayed by `cagedeform session`; the editor does not show them "
+           "yet.",
            true);
   if (s.rest_edited && scene_.cage.valid() && s.control_kind == "cage" && s.rest_points.rows() == scene_.cage.size())
     set_fine_rest(s.rest_points, nullptr);  // the session's edited rest shape, rebound
-  if (s.levels.empty()) return;
-  if (s.levels.size() > 1 || s.levels.back().size() > 1)
-    notify("The editor shows one coarse cage; the session's other coarse levels are replayed by `cagedeform session`.",
-           true);
-  const SessionCage& pc = s.levels.back().front();
-  std::vector<std::string> warnings;
-  auto cage = std::make_shared<Control>(load_cage(pc.path, &warnings));
-  for (const auto& w : warnings) notify(w, true);
-  set_parent_cage(cage, pc.path);
-  lv_.parent_method = pc.method;
-  if (pc.posed_points.rows() == parent_.size()) parent_.posed = pc.posed_points;
-  // the fine cage holds its own pose: the coarse pose is added once bound
-  lv_.fine_version = scene_.cage.version;
-  lv_.applied = MatrixX3d::Zero(scene_.cage.size(), 3);
+  if (!s.levels.empty()) {
+    if (s.levels.size() > 1 || s.levels.back().size() > 1)
+      notify("The editor shows one coarse cage; the session's other coarse levels are kept and replayed by "
+             "`cagedeform session`.",
+             true);
+    const SessionCage& pc = s.levels.back().front();
+    std::vector<std::string> warnings;
+    auto cage = std::make_shared<Control>(load_cage(pc.path, &warnings));
+    for (const auto& w : warnings) notify(w, true);
+    set_parent_cage(cage, pc.path);
+    lv_.parent_method = pc.method;
+    if (pc.posed_points.rows() == parent_.size()) parent_.posed = pc.posed_points;
+    // the fine cage holds its own pose: the coarse pose is added once bound
+    lv_.fine_version = scene_.cage.version;
+    lv_.applied = MatrixX3d::Zero(scene_.cage.size(), 3);
+    lv_.kept_levels.assign(s.levels.begin(), s.levels.end() - 1);
+    lv_.kept_siblings.assign(s.levels.back().begin() + 1, s.levels.back().end());
+  }
+  // set after set_parent_cage, which starts from an empty hierarchy
+  lv_.kept_locals = s.local_cages;
+  lv_.kept_falloff = s.control_falloff;
 }
 
 }  // namespace cd::editor

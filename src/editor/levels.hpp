@@ -6,14 +6,23 @@
 // edit), and the mesh follows the fine cage through its binding. The level
 // selector picks which cage the gizmo edits; the other is drawn faded.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
 #include "core/deformer.hpp"
 #include "core/rest_edit.hpp"
+#include "core/session.hpp"
 #include "editor/task.hpp"
 
 namespace cd::editor {
+
+// What a rest edit keeps besides the rest points: the bindings of both rest
+// shapes (undo needs no rebind) and the drawn points before and after.
+struct RestExtra {
+  std::shared_ptr<const Binding> binding_before, binding_after;
+  MatrixX3d posed_before, posed_after;
+};
 
 struct LevelsUi {
   // The coarse cage: its rest (shared with bind jobs), posed points, edges,
@@ -43,7 +52,15 @@ struct LevelsUi {
   Task<RestFindings> checker;  // check_rest of the edited rest shape
   RestFindings findings;
   std::uint64_t findings_version = 0;
+  std::map<std::uint64_t, RestExtra> rest_extras;  // by the rest edit's Edit::version
+  std::uint64_t rest_serial = 0;
   bool rest_edited = false;  // the fine cage's rest differs from its file (sessions say so)
+  // What an opened session had that the editor does not show (local cages,
+  // coarser levels above the first): written back unchanged on save.
+  std::vector<SessionCage> kept_locals;
+  std::vector<std::vector<SessionCage>> kept_levels;  // coarsest first, above the shown coarse cage
+  std::vector<SessionCage> kept_siblings;  // the shown coarse level's other cages
+  double kept_falloff = 0.0;
 };
 
 }  // namespace cd::editor

@@ -15,6 +15,26 @@ namespace cd::editor {
 
 namespace {
 bool same(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() && a == b; }
+
+// Pushes the rest edit from before to after (rest points) with its extra,
+// dropping the extras no recorded edit names any more.
+void push_rest_edit(std::deque<Edit>& undo, std::deque<Edit>& redo, LevelsUi& lv, MatrixX3d before, MatrixX3d after,
+                    std::string label, RestExtra extra) {
+  Edit e;
+  e.which = Which::Rest;
+  e.version = ++lv.rest_serial;
+  e.before = std::move(before);
+  e.after = std::move(after);
+  e.label = std::move(label);
+  lv.rest_extras[e.version] = std::move(extra);
+  undo.push_back(std::move(e));
+  redo.clear();
+  std::erase_if(lv.rest_extras, [&](const auto& kv) {
+    for (const Edit& x : undo)
+      if (x.which == Which::Rest && x.version == kv.first) return false;
+    return true;
+  });
+}
 }  // namespace
 
 void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding) {
@@ -68,17 +88,8 @@ void App::rest_mode_frame() {
     // the gizmo recorded the drag as a pose edit: the rest edit replaces it
     if (!undo_.empty() && undo_.back().which == Which::Cage) undo_.pop_back();
     if (same(lv_.rest_before, c.rest->points)) return;  // cancelled
-    Edit e;
-    e.which = Which::Rest;
-    e.version = c.version;
-    e.before = lv_.rest_before;
-    e.after = c.rest->points;
-    e.label = "rest edit";
-    e.binding_before = lv_.binding_before;
-    e.posed_before = lv_.posed_before;
-    e.posed_after = c.posed;
-    undo_.push_back(std::move(e));
-    redo_.clear();
+    push_rest_edit(undo_, redo_, lv_, lv_.rest_before, c.rest->points, "rest edit",
+                   {lv_.binding_before, nullptr, lv_.posed_before, c.posed});
     state_dirty_ = true;
   }
 }
@@ -86,16 +97,18 @@ void App::rest_mode_frame() {
 bool App::rest_undo(Edit& e, bool redo) {
   ControlState& c = scene_.cage;
   // valid while the rest is the shape the edit left (undo) or started from (redo)
-  if (!c.valid() || !same(c.rest->points, redo ? e.before : e.after)) return false;
+  const auto it = lv_.rest_extras.find(e.version);
+  if (!c.valid() || it == lv_.rest_extras.end() || !same(c.rest->points, redo ? e.before : e.after)) return false;
+  RestExtra& x = it->second;
   const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
   if (redo) {
-    if (now) e.binding_before = now;
-    set_fine_rest(e.after, e.binding_after);
-    if (e.posed_after.rows() == c.size()) c.posed = e.posed_after;
+    if (now) x.binding_before = now;
+    set_fine_rest(e.after, x.binding_after);
+    if (x.posed_after.rows() == c.size()) c.posed = x.posed_after;
   } else {
-    if (now) e.binding_after = now;
-    set_fine_rest(e.before, e.binding_before);
-    if (e.posed_before.rows() == c.size()) c.posed = e.posed_before;
+    if (now) x.binding_after = now;
+    set_fine_rest(e.before, x.binding_before);
+    if (x.posed_before.rows() == c.size()) c.posed = x.posed_before;
   }
   lv_.rest_seen = c.posed;
   lv_.rest_pending = false;
@@ -113,17 +126,10 @@ void App::apply_pose_as_rest_action() {
     notify("The cage is at its rest shape already.");
     return;
   }
-  Edit e;
-  e.which = Which::Rest;
-  e.before = c.rest->points;
-  e.after = rest;
-  e.label = "apply pose as rest";
-  e.binding_before = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
-  e.posed_before = e.posed_after = c.posed;
+  const MatrixX3d before = c.rest->points;
+  RestExtra extra{binding_fits(c, Which::Cage) ? scene_.binding : nullptr, nullptr, c.posed, c.posed};
   set_fine_rest(rest, nullptr);
-  e.version = c.version;
-  undo_.push_back(std::move(e));
-  redo_.clear();
+  push_rest_edit(undo_, redo_, lv_, before, rest, "apply pose as rest", std::move(extra));
   lv_.rest_seen = c.posed;
   notify("The pose is the cage's rest shape now; the mesh is rebound to it.");
 }

@@ -126,7 +126,7 @@ void App::set_frame(double f) {
   wf_.frame = int(std::floor(f + 1e-9));
   state_dirty_ = true;
   if (track_.empty() || !has_editable_control()) return;
-  ControlState& c = active();
+  ControlState& c = bound_control();
   if (track_.num_points() != c.size()) return;
   c.posed = track_.evaluate(f);
   control_positions_dirty_ = deform_dirty_ = true;
@@ -154,7 +154,7 @@ void App::set_key_action() {
   if (!has_editable_control()) throw InvalidInput("keys pose a cage or a lattice; open or make one first.");
   auto before = std::make_shared<const KeyframeTrack>(track_);
   track_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
-  track_.set_key(wf_.frame, active().posed);
+  track_.set_key(wf_.frame, bound_control().posed);
   push_track_edit(std::move(before), "the key at frame " + std::to_string(wf_.frame));
   notify("Key set at frame " + std::to_string(wf_.frame) + ".");
 }
@@ -203,7 +203,7 @@ void App::export_sequence(const std::string& pattern) {
   if (!d) throw InvalidInput("the method " + scene_.binding->method + " is not available in this build.");
   auto mesh = scene_.mesh;
   auto binding = scene_.binding;
-  auto rest = active().rest;
+  auto rest = bound_control().rest;
   KeyframeTrack track = track_;
   track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
   const int first = wf_.first_frame, last = wf_.last_frame;

@@ -10,6 +10,8 @@
 #include "core/cage_stack.hpp"
 #include "core/lattice.hpp"
 #include "core/rest_edit.hpp"
+#include "core/session.hpp"
+#include "core/io/atomic_file.hpp"
 #include "test_util.hpp"
 
 namespace cd {
@@ -346,6 +348,84 @@ TEST(RestEdit, ApplyPoseAsRestAndLiveFindings) {
   through.row(0) = centre + 2.0 * (centre - cage.rest.points.row(0));
   move_rest_points(cage, {0}, through);
   EXPECT_TRUE(check_rest(cage.rest, mesh.V).self_intersecting);
+}
+
+TEST(CageStackSession, LevelsLocalCagesAndEditedRestRoundTripAndReplay) {
+  const Mesh& mesh = test::test_mesh("cow");
+  const double diag = diagonal(mesh.V);
+  const std::string dir = test::temp_dir("stack_session");
+  const Control fine = make_ellipsoid_cage(mesh.V, 12, 7, 0.05), coarse = make_ellipsoid_cage(mesh.V, 8, 5, 0.3);
+  const Box box = bounding_box(mesh.V);
+  Eigen::Vector3d lo = box.min.array() - 0.02 * diag, hi = box.max.array() + 0.02 * diag;
+  lo[0] = box.center()[0];
+  const Control local = make_box_cage(lo, hi, 2);
+  write_points_obj(dir + "/fine.obj", fine.points, &fine.faces);
+  write_points_obj(dir + "/coarse.obj", coarse.points, &coarse.faces);
+  write_polygons_obj(dir + "/local.obj", local.points, local.polygons);
+  Session s;
+  s.mesh_path = test::data_path("cow.off");
+  s.control_path = dir + "/fine.obj";
+  // an edited rest: the fine cage grown by 3%, posed by one vertex
+  s.rest_edited = true;
+  s.rest_points = fine.points * 1.03;
+  s.posed_points = s.rest_points;
+  s.posed_points.row(4) += Eigen::RowVector3d(0.0, 0.05, 0.0) * diag;
+  SessionCage pc;
+  pc.path = dir + "/coarse.obj";
+  pc.posed_points = coarse.points;
+  pc.posed_points.row(2) += Eigen::RowVector3d(0.04, 0.0, 0.03) * diag;
+  s.levels.push_back({pc});
+  SessionCage lc;
+  lc.path = dir + "/local.obj";
+  lc.falloff = 0.15;
+  lc.posed_points = local.points;
+  lc.posed_points.col(1).array() += 0.02 * diag;
+  s.local_cages.push_back(lc);
+  save_session(dir + "/s.json", s);
+  const Session back = load_session(dir + "/s.json");
+  ASSERT_EQ(back.levels.size(), 1u);
+  ASSERT_EQ(back.local_cages.size(), 1u);
+  EXPECT_TRUE(back.rest_edited);
+  EXPECT_EQ(back.local_cages[0].falloff, 0.15);
+  EXPECT_EQ((back.rest_points - s.rest_points).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((back.levels[0][0].posed_points - pc.posed_points).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(back.levels[0][0].path, pc.path);
+  // The replay is the stack built here from the same cages.
+  Progress progress;
+  const ReplayResult r = replay_session(back, progress);
+  CageStack stack;
+  StackCage c = make_stack_cage("coarse", "mvc", load_cage(pc.path));
+  c.posed = pc.posed_points;
+  stack.levels.push_back({c});
+  StackCage f = make_stack_cage("fine", "mvc", load_cage(s.control_path));
+  f.rest.points = s.rest_points;
+  f.posed = s.posed_points;
+  StackCage l = make_stack_cage("local", "mvc", load_cage(lc.path), 0.15);
+  l.posed = lc.posed_points;
+  stack.levels.push_back({f, l});
+  MatrixX3d P;
+  stack_deform(bind_stack(stack, mesh, progress), stack, P);
+  EXPECT_LT((r.P - P).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((r.P - mesh.V).rowwise().norm().maxCoeff(), 1e-3 * diag);
+  // A session of format 1 (one cage) still opens and has no stack.
+  write_file_atomically(dir + "/v1.json", [&](std::ostream& o) {
+    o << R"({"format": "cagedeform-session", "format_version": 1, "mesh": {"path": ")" << s.mesh_path
+      << R"("}, "control": {"path": "fine.obj", "kind": "cage"}, "method": {"name": "mvc"}})";
+  });
+  const Session v1 = load_session(dir + "/v1.json");
+  EXPECT_EQ(v1.loaded_version, 1);
+  EXPECT_FALSE(v1.has_stack());
+  // A level cage without a path is refused naming the field.
+  write_file_atomically(dir + "/bad.json", [&](std::ostream& o) {
+    o << R"({"format": "cagedeform-session", "format_version": 2, "mesh": {"path": "m.obj"},
+            "control": {"path": "fine.obj"}, "levels": [[{"kind": "cage"}]]})";
+  });
+  try {
+    load_session(dir + "/bad.json");
+    ADD_FAILURE() << "a level cage without a path was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("levels[0][0].path"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
