@@ -128,7 +128,12 @@ void App::levels_frame() {
   Control posed = *parent_.rest;
   posed.points = parent_.posed;
   MatrixX3f D;
-  d->displacement(*lv_.binding, posed, D);
+  try {
+    d->displacement(*lv_.binding, posed, D);
+  } catch (const std::exception& e) {
+    error(e.what());
+    return;
+  }
   const MatrixX3d now = D.cast<double>();
   const MatrixX3d delta = now - lv_.applied;
   fine.posed += delta;
