@@ -47,8 +47,13 @@ int run_deform(const DeformArgs& a) {
   options.grid = a.grid;
   options.basis = a.basis;
   Progress progress;
+  const std::string note = long_bind_note(*method, mesh, rest, options);
+  if (!note.empty()) std::cerr << "note: " << note << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const Binding binding = method->bind(mesh, rest, options, progress);
+  const Binding binding = [&] {
+    const InterruptCancels interrupt(progress);
+    return method->bind(mesh, rest, options, progress);
+  }();
   const double bind_total_s = seconds_since(t0);
 
   if (!binding.outside_note.empty()) std::cerr << "note: " << binding.outside_note << "\n";
@@ -103,7 +108,7 @@ const CommandRegistrar registrar("deform", [](CLI::App& app) -> std::function<in
       ->required();
   sub->add_option("--pose", args->pose,
                   "The rest control with its points moved (same count and order); default: rest");
-  sub->add_option("--method", args->method, "mvc | qmvc | wachspress | harmonic | green | ffd")->capture_default_str();
+  sub->add_option("--method", args->method, "mvc | qmvc | wachspress | harmonic | green | biharmonic | biharmonic_exact | ffd")->capture_default_str();
   sub->add_option("-o,--output", args->out, "Deformed mesh, OBJ (written atomically)");
   sub->add_option("--grid", args->grid, "Harmonic: resolution N as Blender's Mesh Deform 2^precision (N + 2 cells per axis, about N - 2 across the cage's longest side; 8..256)")
       ->capture_default_str();

@@ -8,7 +8,8 @@
 //     grid + 2 cells per axis;
 //  2. boundary conditions at the exact crossings of the segments joining
 //     neighbouring cell centres with cage triangles: the cage's linear values
-//     there (barycentric coordinates of the crossing);
+//     there (barycentric coordinates of the crossing; on a quad of
+//     options.polygons, bilinear ones, independent of the split diagonal);
 //  3. a 6-connected flood fill from the grid's corner over uncut segments
 //     marks the outside cells; the rest are the unknowns;
 //  4. per unknown, a Shortley-Weller-type stencil with the true distances:
@@ -39,6 +40,7 @@
 // cell count where the factorisation's fill grows like n^(4/3) and its time
 // like n^2 (out of reach at 128^3). The solve is memory-bound: K = 16 columns
 // per cell make each stencil access one 64-byte line.
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,6 +57,8 @@ struct HarmonicOptions {
   int max_iterations = 200;       // CG iterations per block of right-hand sides
   int threads = 0;                // 0: all cores
   double memory_budget = 0.0;     // bytes the bind may use; 0: harmonic_memory_budget()
+  MatrixX4i polygons;             // the cage's faces as drawn (Control::polygons, CF their fan
+                                  // triangles): quads get bilinear boundary values; empty: CF
   bool keep_raw = false;          // also return the solver's weights before pruning (HarmonicResult::raw)
 };
 
@@ -96,6 +100,15 @@ struct HarmonicResult {
 // the result carries a warning), or Cancelled through progress.
 HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF,
                                     const HarmonicOptions& options, Progress& progress);
+
+// The grid a harmonic bind of nx points in the cage CV (#C by 3, non-empty
+// extent) will solve on and the memory it will need at most: the estimate
+// harmonic_coordinates checks against the budget before allocating.
+struct HarmonicPlan {
+  std::array<int, 3> dims{};
+  double bytes = 0.0;
+};
+HarmonicPlan harmonic_plan(const MatrixX3d& CV, int nx, const HarmonicOptions& options);
 
 // What harmonic does with mesh vertices outside the cage, as the end of a
 // sentence "N vertices lie outside the cage: ..." (Deformer::outside_behaviour).
