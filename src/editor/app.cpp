@@ -220,6 +220,9 @@ void App::install_loaded(LoadedScene& loaded) {
   if (loaded.mesh) {
     // a new mesh: controls, history and binding of the old one go
     scene_ = Scene{};
+    remove_parent_cage();
+    lv_.kept_locals.clear();  // a session's local cages belong to its mesh
+    lv_.kept_falloff = 0.0;
     undo_.clear();
     redo_.clear();
     scene_.mesh = loaded.mesh;
@@ -337,14 +340,14 @@ void App::request_bind() {
   // is already there (the strokes then start from its pose)
   const bool vf = ui_.mode == Mode::VectorField;
   const Mode m = vf ? vf_under_ : ui_.mode;
-  if (vf && (m == Mode::VectorField || binding_fits(active(), active_which()))) return;
+  if (vf && (m == Mode::VectorField || binding_fits(bound_control(), bound_which()))) return;
   const Deformer* d = find_deformer(mode_info(m).method);
   if (!d) {
     cancel_bind();
     notify(std::string(mode_info(m).label) + " is not available in this build yet.", true);
     return;
   }
-  const ControlState& c = active();
+  const ControlState& c = bound_control();
   if (!scene_.mesh || !c.valid()) return;
   BindOptions opt;
   opt.grid = ui_.grid;
@@ -355,7 +358,7 @@ void App::request_bind() {
   opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   auto mesh = scene_.mesh;
   auto rest = c.rest;
-  bind_which_ = active_which();
+  bind_which_ = bound_which();
   bind_version_ = c.version;
   bind_grid_ = m == Mode::Harmonic ? opt.grid : 0;
   bind_method_ = d->name();
@@ -373,7 +376,9 @@ bool App::binding_fits(const ControlState& c, Which which) const {
          scene_.binding->num_vertices == (scene_.mesh ? scene_.mesh->num_vertices() : -1);
 }
 
-bool App::binding_usable() const { return ui_.mode != Mode::VectorField && binding_fits(active(), active_which()); }
+bool App::binding_usable() const {
+  return ui_.mode != Mode::VectorField && binding_fits(bound_control(), bound_which());
+}
 
 template <class Matrix>
 bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
@@ -427,12 +432,13 @@ void App::poll_tasks() {
 // ------------------------------------------------------------------ deform
 
 void App::update_deformation() {
+  levels_frame();
   if (!deform_dirty_ || !scene_.mesh) return;
   deform_dirty_ = false;
   const auto t0 = glfwGetTime();
   try {
     if (binding_usable()) {
-      deform_bound(active(), scene_.deformed);
+      deform_bound(bound_control(), scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
       scene_.deformed = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions.cast<float>()
@@ -469,7 +475,7 @@ void App::update_normals() {
 void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
-  if (!(binding_usable() && deform_bound(active(), P))) P = scene_.deformed.cast<double>();
+  if (!(binding_usable() && deform_bound(bound_control(), P))) P = scene_.deformed.cast<double>();
   std::vector<VfStroke> strokes = scene_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
@@ -514,7 +520,7 @@ void App::upload() {
     mesh_colors_dirty_ = false;
     const int n = scene_.mesh->num_vertices();
     std::vector<float> w(n, 0.0f);
-    const ControlState& c = active();
+    const ControlState& c = bound_control();
     if (binding_usable()) {
       const Binding& b = *scene_.binding;
       std::vector<int> sel;
@@ -575,6 +581,7 @@ void App::upload() {
     ++upload_count_;
     control_colors_dirty_ = false;
   }
+  levels_upload();
 }
 
 }  // namespace cd::editor

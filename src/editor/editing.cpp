@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 
 // In vector-field mode, the control under the strokes (the lattice when they
 // sit on an FFD pose), so the base the strokes start from is that pose.
-ControlState& App::active() { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
-const ControlState& App::active() const { return active_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
+ControlState& App::active() { return parent_editing() ? parent_ : bound_control(); }
+const ControlState& App::active() const { return parent_editing() ? parent_ : bound_control(); }
 
 bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
 
@@ -139,6 +139,11 @@ void App::undo() {
       redo_.push_back(std::move(e));
       return;
     }
+    if (e.which == Which::Rest) {
+      if (!rest_undo(e, false)) continue;  // stale
+      redo_.push_back(std::move(e));
+      return;
+    }
     auto& c = control(e.which);
     if (e.version != c.version || c.posed.rows() != e.before.rows()) continue;  // stale
     c.posed = e.before;
@@ -165,6 +170,11 @@ void App::redo() {
       if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
+      undo_.push_back(std::move(e));
+      return;
+    }
+    if (e.which == Which::Rest) {
+      if (!rest_undo(e, true)) continue;
       undo_.push_back(std::move(e));
       return;
     }
@@ -210,7 +220,7 @@ void App::export_obj(const std::string& path) {
   // plus the displacement), then the strokes
   MatrixX3d P;
   bool layered = false;
-  if (binding_usable() && deform_bound(active(), P)) {
+  if (binding_usable() && deform_bound(bound_control(), P)) {
     layered = !scene_.vf_strokes.empty();
     if (layered) apply_strokes(P, scene_.vf_strokes);
   } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
@@ -246,6 +256,7 @@ void App::open_browser(FilePurpose p) {
   switch (p) {
     case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
     case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenParentCage: browser_.show("Open the coarse cage", p, false, folder, "", meshes); break;
     case FilePurpose::OpenPose:
       browser_.show("Open a pose: the cage or lattice in use, moved (OBJ)", p, false, folder, "", meshes);
       break;
@@ -273,6 +284,7 @@ void App::on_browser_chosen(FilePurpose p, const std::string& path) {
     switch (p) {
       case FilePurpose::OpenMesh: open_files(path, ""); break;
       case FilePurpose::OpenCage: open_cage(path); break;
+      case FilePurpose::OpenParentCage: set_parent_cage(std::make_shared<Control>(load_cage(path)), path); break;
       case FilePurpose::OpenPose: open_pose(path); break;
       case FilePurpose::ExportObj: export_obj(path); break;
       case FilePurpose::ExportWeights: export_weights(path); break;

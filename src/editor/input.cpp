@@ -34,6 +34,7 @@ void App::handle_shortcuts() {
   for (const KeyEvent& k : keys) {
     if (!io.WantTextInput && modal_key(k)) continue;  // G/R/S running: axis locks, typed values
     if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
+    if (levels_shortcut(k)) continue;    // Page Up / Page Down: the cage level
     const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
     // Blender's numpad views (Ctrl: the opposite side), 5: orthographic on/off
     if (!io.WantTextInput && (k.key == GLFW_KEY_KP_1 || k.key == GLFW_KEY_KP_3 || k.key == GLFW_KEY_KP_7)) {
