@@ -100,19 +100,26 @@ void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out) 
   const float* pz = cz.data();
   const float* w = W.data();
   float* o = out.data();
-  for_rows(n, double(n) * c, [&](int begin, int end) {
+  // Captured by value and copied to restrict locals: through captured
+  // references GCC reloads the pointers in the inner loop and vectorises it
+  // with gathers, ten times slower than contiguous loads.
+  for_rows(n, double(n) * c, [=](int begin, int end) {
+    const float* __restrict lx = px;
+    const float* __restrict ly = py;
+    const float* __restrict lz = pz;
+    float* __restrict lo = o;
     for (int v = begin; v < end; ++v) {
-      const float* row = w + static_cast<std::ptrdiff_t>(v) * c;
+      const float* __restrict row = w + static_cast<std::ptrdiff_t>(v) * c;
       float sx = 0.f, sy = 0.f, sz = 0.f;
 #pragma omp simd reduction(+ : sx, sy, sz)
       for (int j = 0; j < c; ++j) {
-        sx += row[j] * px[j];
-        sy += row[j] * py[j];
-        sz += row[j] * pz[j];
+        sx += row[j] * lx[j];
+        sy += row[j] * ly[j];
+        sz += row[j] * lz[j];
       }
-      o[3 * v] = sx;
-      o[3 * v + 1] = sy;
-      o[3 * v + 2] = sz;
+      lo[3 * v] = sx;
+      lo[3 * v + 1] = sy;
+      lo[3 * v + 2] = sz;
     }
   });
 }
@@ -128,10 +135,11 @@ void sparse_times_points_add(const Eigen::SparseMatrix<float, Eigen::RowMajor>& 
   std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> c4(C.rows());
   for (int j = 0; j < C.rows(); ++j) c4[j] << C(j, 0), C(j, 1), C(j, 2), 0.f;
   float* o = out.data();
-  for_rows(n, 4.0 * W.nonZeros(), [&](int begin, int end) {
+  const Eigen::Vector4f* pts = c4.data();
+  for_rows(n, 4.0 * W.nonZeros(), [=](int begin, int end) {
     for (int v = begin; v < end; ++v) {
       Eigen::Vector4f acc = Eigen::Vector4f::Zero();
-      for (int k = outer[v]; k < outer[v + 1]; ++k) acc += val[k] * c4[inner[k]];
+      for (int k = outer[v]; k < outer[v + 1]; ++k) acc += val[k] * pts[inner[k]];
       o[3 * v] += acc[0];
       o[3 * v + 1] += acc[1];
       o[3 * v + 2] += acc[2];
