@@ -81,6 +81,21 @@ if(CHOLMOD_LIB AND CHOLMOD_INCLUDE)
   target_compile_definitions(cagedeform_core PUBLIC CAGEDEFORM_HAVE_CHOLMOD=1)
 endif()
 
+# ---------------------------------------------------------------- level sets
+# Implicit surfaces advected by the vector-field tools (OpenVDB), a library
+# of its own so that the core and the fuzz targets do not depend on OpenVDB.
+set(CAGEDEFORM_HAVE_LEVELSET OFF)
+if(OPENVDB_LIB AND OPENVDB_INCLUDE)
+  file(GLOB LEVELSET_SOURCES CONFIGURE_DEPENDS src/core/levelset/*.cpp)
+  add_library(cagedeform_levelset STATIC ${LEVELSET_SOURCES})
+  target_include_directories(cagedeform_levelset SYSTEM PRIVATE ${OPENVDB_INCLUDE})
+  target_link_libraries(cagedeform_levelset PUBLIC cagedeform_core PRIVATE ${OPENVDB_LIB} TBB::tbb)
+  target_compile_definitions(cagedeform_levelset PUBLIC CAGEDEFORM_HAVE_LEVELSET=1)
+  set(CAGEDEFORM_HAVE_LEVELSET ON)
+else()
+  message(STATUS "OpenVDB not found (libopenvdb-dev): vfield --implicit and the editor's level sets are left out")
+endif()
+
 # ---------------------------------------------------------------- editor
 set(CAGEDEFORM_HAVE_EDITOR OFF)
 if(CAGEDEFORM_EDITOR AND glfw3_FOUND AND OPENGL_FOUND AND IMGUI_FOUND)
@@ -98,6 +113,9 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(cagedeform ${APP_SOURCES})
 target_link_libraries(cagedeform PRIVATE cagedeform_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(cagedeform PRIVATE CAGEDEFORM_VERSION="${PROJECT_VERSION}")
+if(CAGEDEFORM_HAVE_LEVELSET)
+  target_link_libraries(cagedeform PRIVATE cagedeform_levelset)
+endif()
 # The CPU check runs before anything else and must itself run on any x86-64.
 if(CAGEDEFORM_X86_64 AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/app/cpu_check.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64;-mtune=generic")

@@ -13,6 +13,9 @@ add_executable(core_tests ${CORE_TEST_SOURCES})
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenMesh: the independent reader our OFF/PLY/STL readers are compared with.
 target_link_libraries(core_tests PRIVATE cagedeform_core OpenMeshCore GTest::gtest GTest::gtest_main)
+if(CAGEDEFORM_HAVE_LEVELSET)
+  target_link_libraries(core_tests PRIVATE cagedeform_levelset)
+endif()
 target_compile_definitions(core_tests PRIVATE
   CAGEDEFORM_TEST_DATA="${CAGEDEFORM_TEST_DATA}"
   CAGEDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

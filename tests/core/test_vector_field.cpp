@@ -29,44 +29,7 @@ using Eigen::Vector3d;
 
 // ------------------------------------------------------------------ helpers
 
-// Icosphere of radius 1: the icosahedron, each triangle split into four
-// `levels` times, new vertices projected on the sphere. Outward faces.
-void make_icosphere(int levels, MatrixX3d& V, MatrixX3i& F) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vector3d> P = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
-                             {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
-                             {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : P) p.normalize();
-  std::vector<std::array<int, 3>> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      P.push_back((P[a] + P[b]).normalized());
-      const int id = static_cast<int>(P.size()) - 1;
-      mid.emplace(key, id);
-      return id;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (const auto& f : T) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    T.swap(next);
-  }
-  V.resize(static_cast<int>(P.size()), 3);
-  for (int i = 0; i < V.rows(); ++i) V.row(i) = P[i].transpose();
-  F.resize(static_cast<int>(T.size()), 3);
-  for (int i = 0; i < F.rows(); ++i) F.row(i) << T[i][0], T[i][1], T[i][2];
-}
+using cd::test::make_icosphere;
 
 // Number of pairs of triangles sharing no vertex that intersect. A uniform
 // grid over the triangles' boxes; each pair is tested in one cell only (the
