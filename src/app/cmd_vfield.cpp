@@ -16,6 +16,7 @@
 #endif
 
 #include "app/cli_common.hpp"
+#include "app/cmd_vfield_implicit.hpp"
 #include "app/commands.hpp"
 #include "core/errors.hpp"
 #include "core/io/mesh_io.hpp"
@@ -25,11 +26,13 @@ namespace cd::app {
 namespace {
 
 struct VfieldArgs {
-  std::string mesh, tool = "translate", center, move, axis, pivot, out;
+  std::string mesh, tool = "translate", center, move, axis, pivot, out, sphere;
   double r_inner = std::nan(""), r_outer = std::nan(""), angle_deg = std::nan("");
   int steps = 10;
   int substeps = 0;
   bool stats = false;
+  bool implicit = false;
+  double voxel = std::nan("");
 };
 
 // Builds and checks the tool and the whole motion from the options; throws
@@ -71,6 +74,12 @@ int run_vfield(const VfieldArgs& a) {
   VfStep total;
   parse_tool(a, tool, total);
   check_output_folder(a.out);
+  if (!a.implicit && (!a.sphere.empty() || !std::isnan(a.voxel)))
+    throw InvalidInput("--sphere and --voxel belong to --implicit (the level-set mode).");
+  if (a.implicit)
+    return run_vfield_implicit({a.mesh, a.sphere, a.out, a.voxel, a.stats},
+                               make_uniform_stroke(tool, total, a.steps));
+  if (a.mesh.empty()) throw InvalidInput("vfield needs --mesh M, the mesh to deform.");
   const Mesh mesh = read_mesh(a.mesh);
 
   const VfStroke stroke = make_uniform_stroke(tool, total, a.steps);
@@ -112,7 +121,7 @@ const CommandRegistrar registrar("vfield", [](CLI::App& app) -> std::function<in
   auto args = std::make_shared<VfieldArgs>();
   CLI::App* sub = app.add_subcommand(
       "vfield", "Apply a volume-preserving vector-field stroke (von Funck et al. 2006) to a mesh");
-  sub->add_option("--mesh", args->mesh, "Mesh to deform (.obj .off .ply .stl)")->required();
+  sub->add_option("--mesh", args->mesh, "Mesh to deform (.obj .off .ply .stl)");
   sub->add_option("--tool", args->tool, "translate | bend | twist")->capture_default_str();
   sub->add_option("--center", args->center, "Tool centre x,y,z")->required();
   sub->add_option("--r-inner", args->r_inner, "Inner radius (rigid region), >= 0")->required();
@@ -125,6 +134,10 @@ const CommandRegistrar registrar("vfield", [](CLI::App& app) -> std::function<in
   sub->add_option("--substeps", args->substeps, "RK4 substeps per step; 0 chooses them from r-outer - r-inner")
       ->capture_default_str();
   sub->add_option("-o,--output", args->out, "Deformed mesh, OBJ (written atomically)")->required();
+  sub->add_flag("--implicit", args->implicit,
+                "Move a level set of the mesh (OpenVDB) and write its re-extracted surface");
+  sub->add_option("--voxel", args->voxel, "--implicit: voxel size; default 1/256 of the bounding-box diagonal");
+  sub->add_option("--sphere", args->sphere, "--implicit: a sphere cx,cy,cz,r instead of --mesh");
   sub->add_flag("--stats", args->stats,
                 "Print one JSON line: volume_before, volume_after, vertices, moved_vertices, stroke_ms");
   return [args] { return run_vfield(*args); };

@@ -132,9 +132,10 @@ std::array<double, 2> armadillo_volume_changes(double voxel) {
   const cd::Box box = cd::bounding_box(m.V);
   const double diag = box.diagonal();
   std::array<double, 2> out{};
+  const LevelSet rest = LevelSet::from_mesh(m.V, m.F, voxel);
+  const double v0 = extracted_volume(rest);
   for (int which = 0; which < 2; ++which) {
-    LevelSet ls = LevelSet::from_mesh(m.V, m.F, voxel);
-    const double v0 = extracted_volume(ls);
+    LevelSet ls = rest;
     VfTool tool;
     // The topmost vertex (armadillo's ear), the tool moving sideways through the head.
     Eigen::Index top = 0;
@@ -154,6 +155,13 @@ std::array<double, 2> armadillo_volume_changes(double voxel) {
     }
     const cd::VfStroke stroke = cd::make_uniform_stroke(tool, total, 4);
     const cd::LevelSetAdvectResult r = ls.advect(stroke);
+    // The tool's centre was on the surface and lies in the rigid core: the
+    // surface point went where the core's rigid motion takes it.
+    Vector3d moved = tool.center + total.move;
+    if (which == 1)
+      moved = tool.pivot + Eigen::AngleAxisd(total.angle, tool.axis) * (tool.center - tool.pivot);
+    EXPECT_LT(std::abs(ls.value(moved)), voxel) << which;
+    EXPECT_GT(std::abs(ls.value(tool.center)), 2.0 * voxel) << which;
     const double v1 = extracted_volume(ls);
     out[which] = (v1 - v0) / v0;
     std::printf("[ levelset ] armadillo %s at diag/%.0f: %lld voxels, %d CFL steps, volume %+.3f %%\n",
