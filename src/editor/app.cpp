@@ -307,6 +307,7 @@ void App::set_mode(Mode m) {
   if (m == Mode::VectorField) vf_under_ = ui_.mode;  // the strokes go on top of this mode's deformation
   ui_.mode = m;
   overlay_dirty_ = true;
+  ls_upload();  // the level-set surface shows in the vector-field mode only
   if (m == Mode::VectorField) vf_enter();
   if (m == Mode::Ffd && !scene_.lattice.valid()) make_lattice(false);
   if (m != Mode::Ffd && m != Mode::VectorField && !scene_.cage.valid() && scene_.mesh) ui_.prompt_no_cage = true;
@@ -381,6 +382,7 @@ bool App::deform_bound(const ControlState& c, MatrixX3d& out) const { return def
 
 void App::poll_tasks() {
   poll_layering();
+  ls_poll();
   if (auto r = loader_.poll()) {
     if (r->value) {
       act("Load", [&] { install_loaded(*r->value); });

@@ -17,6 +17,7 @@
 #include "core/control.hpp"
 #include "core/deformer.hpp"
 #include "core/mesh.hpp"
+#include "core/levelset/level_set.hpp"
 #include "core/methods/vector_field.hpp"
 #include "core/autocage.hpp"
 #include "core/keyframes.hpp"
@@ -114,6 +115,19 @@ struct VfUi {
   VfStroke stroke;  // the stroke being recorded (start tool, steps so far)
   int steps = 0;
   double last_step_ms = 0.0;
+  bool level_set = false;            // "Volume (level set)": strokes move a level set instead
+  int ls_voxels_per_diagonal = 128;  // its voxel size (the command line's default is 256)
+};
+
+// The level set of the vector-field mode and the surface extracted from it.
+struct LevelSetView {
+  LevelSet grid;
+  MatrixX3d V;
+  MatrixX3i F;
+  double volume = 0.0, volume0 = 0.0;  // of the extracted surface; volume0 when voxelised
+  int steps = 0, cfl_steps = 0;
+  std::int64_t voxels_touched = 0;
+  std::vector<std::string> warnings;
 };
 
 // Everything the panels and the viewport input read and write.
@@ -311,6 +325,19 @@ class App {
   UiState ui_;
   VfUi vf_;
   bool overlay_dirty_ = false;
+  // "Volume (level set)" (src/editor/vfield_levelset.cpp): the shown level
+  // set, the worker advecting the next sub-stroke, the steps dragged since.
+  std::shared_ptr<const LevelSetView> ls_view_;
+  Task<LevelSetView> ls_task_;
+  VfStroke ls_pending_;
+  double ls_last_seconds_ = 0.0;
+  void ls_set_enabled(bool on);
+  void ls_push_step(const VfTool& before, const VfStep& step);
+  void ls_send();
+  void ls_poll();
+  void ls_upload();
+  bool ls_shown() const;
+  void ls_draw_panel();
   std::deque<Edit> undo_, redo_;
   Task<Binding> binder_;
   // The vector-field strokes replayed on top of a cage or lattice deformation

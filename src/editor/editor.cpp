@@ -244,7 +244,7 @@ int App::run() {
 }
 
 void App::frame() {
-  const bool busy = binder_.running() || loader_.running() || layer_task_.running() || ui_.drag != UiState::Drag::None ||
+  const bool busy = binder_.running() || loader_.running() || layer_task_.running() || ls_task_.running() || ui_.drag != UiState::Drag::None ||
                     glfwGetTime() - last_activity_ < 1.0 || !options_.screenshot_path.empty() ||
                     !ui_.toasts.empty();
   // releases held back last frame go to ImGui now, before new events
@@ -363,7 +363,7 @@ void App::render_scene() {
   const glm::mat4 VP(camera_.view_projection(vp));
   const glm::mat4 V(camera_.view());
   DrawSettings s;
-  s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr;
+  s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr && !ls_shown();  // the level set replaces it
   s.flat = ui_.flat;
   s.wireframe = ui_.wireframe;
   s.use_colors = ui_.weight_view && binding_usable();

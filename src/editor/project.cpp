@@ -261,6 +261,14 @@ void App::workflow_state(json& j) const {
              {"layered", deformed_layered_},
              {"placed", vf_.placed},
              {"stroking", vf_.stroking}};
+  j["level_set"] = {{"enabled", vf_.level_set},
+                    {"running", ls_task_.running()},
+                    {"pending_steps", ls_pending_.steps.size()},
+                    {"steps", ls_view_ ? ls_view_->steps : 0},
+                    {"voxels", ls_view_ ? ls_view_->grid.active_voxels() : 0},
+                    {"triangles", ls_view_ ? ls_view_->F.rows() : 0},
+                    {"volume", ls_view_ ? ls_view_->volume : 0.0},
+                    {"volume0", ls_view_ ? ls_view_->volume0 : 0.0}};
 }
 
 void App::workflow_quit() {

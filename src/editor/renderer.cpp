@@ -76,14 +76,14 @@ void attrib(GLuint vao, GLuint buffer, GLuint location, int components) {
 Renderer::~Renderer() {
   if (!ready_) return;
   GLuint buffers[] = {mesh_pos_, mesh_nrm_, mesh_col_, mesh_ibo_, ctl_pos_, ctl_col_,
-                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_};
+                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_, so_pos_, so_col_};
   glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
   if (color_) glDeleteRenderbuffers(1, &color_);
   if (depth_) glDeleteRenderbuffers(1, &depth_);
   if (resolve_color_) glDeleteRenderbuffers(1, &resolve_color_);
-  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_};
+  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_, so_vao_};
   glDeleteVertexArrays(static_cast<GLsizei>(std::size(vaos)), vaos);
   glDeleteProgram(mesh_prog_.id);
   glDeleteProgram(flat_prog_.id);
@@ -108,8 +108,9 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   glGenVertexArrays(1, &ctl_vao_edges_);
   glGenVertexArrays(1, &ctl_vao_points_);
   glGenVertexArrays(1, &ov_vao_);
+  glGenVertexArrays(1, &so_vao_);
   GLuint* buffers[] = {&mesh_pos_, &mesh_nrm_, &mesh_col_, &mesh_ibo_, &ctl_pos_, &ctl_col_,
-                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_};
+                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_, &so_pos_, &so_col_};
   for (GLuint* b : buffers) glGenBuffers(1, b);
   attrib(mesh_vao_, mesh_pos_, 0, 3);
   attrib(mesh_vao_, mesh_nrm_, 1, 3);
@@ -121,6 +122,8 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   attrib(ctl_vao_points_, ctl_col_, 1, 4);
   attrib(ov_vao_, ov_pos_, 0, 3);
   attrib(ov_vao_, ov_col_, 1, 4);
+  attrib(so_vao_, so_pos_, 0, 3);
+  attrib(so_vao_, so_col_, 1, 4);
   glBindVertexArray(0);
   ready_ = true;
   return true;
@@ -214,6 +217,16 @@ void Renderer::set_overlay_triangles(const std::vector<float>& xyz, const std::v
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
                GL_DYNAMIC_DRAW);
   ov_count_ = static_cast<GLsizei>(xyz.size() / 3);
+}
+
+void Renderer::set_solid_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba) {
+  glBindBuffer(GL_ARRAY_BUFFER, so_pos_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(),
+               GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, so_col_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
+               GL_DYNAMIC_DRAW);
+  so_count_ = static_cast<GLsizei>(xyz.size() / 3);
 }
 
 void Renderer::ensure_target(int w, int h) {
@@ -355,6 +368,17 @@ void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int 
     glDrawArrays(GL_POINTS, 0, ctl_points_);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+  }
+
+  if (so_count_ > 0) {  // opaque, depth-tested and depth-writing, colours lit by the caller
+    glUseProgram(flat_prog_.id);
+    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 1);
+    glUniform1i(flat_prog_.loc("u_round_points"), 0);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
+    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
+    glBindVertexArray(so_vao_);
+    glDrawArrays(GL_TRIANGLES, 0, so_count_);
   }
 
   if (ov_count_ > 0) {

@@ -47,6 +47,9 @@ class Renderer {
 
   // Extra translucent triangles (vector-field tool spheres), world positions.
   void set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba);
+  // Opaque triangles drawn with depth (the vector-field mode's level-set
+  // surface): 3 floats per corner, 4 colour floats per corner (lit already).
+  void set_solid_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba);
 
   // Renders the scene into the offscreen target of fb_w by fb_h pixels
   // (multisampled on a GPU, single-sampled on a software rasteriser).
@@ -81,6 +84,8 @@ class Renderer {
   // overlay
   GLuint ov_vao_ = 0, ov_pos_ = 0, ov_col_ = 0;
   GLsizei ov_count_ = 0;
+  GLuint so_vao_ = 0, so_pos_ = 0, so_col_ = 0;
+  GLsizei so_count_ = 0;
   // offscreen scene target
   void ensure_target(int w, int h);
   GLuint fbo_ = 0, color_ = 0, depth_ = 0;        // what is drawn into (MSAA on a GPU)

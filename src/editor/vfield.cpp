@@ -134,7 +134,7 @@ bool App::vf_handle_input() {
   if (vf_.stroking) {
     if (!io.MouseDown[0]) {
       vf_.stroking = false;
-      if (!vf_.stroke.steps.empty()) {
+      if (!vf_.stroke.steps.empty() && !vf_.level_set) {
         auto before = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
         scene_.vf_strokes.push_back(std::move(vf_.stroke));
         auto after = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
@@ -166,7 +166,16 @@ bool App::vf_handle_input() {
       }
     }
     vf_.last_mouse = m;
-    if (step.move.squaredNorm() > 0 || step.angle != 0) {
+    if ((step.move.squaredNorm() > 0 || step.angle != 0) && vf_.level_set) {
+      act("Vector field", [&] {  // the tool moves now, the level set when the worker takes the steps
+        validate_vf_step(step);
+        const VfTool before = tool;
+        tool = vf_tool_at(tool, step, 1.0);
+        ls_push_step(before, step);
+        ++vf_.steps;
+        overlay_dirty_ = true;
+      });
+    } else if (step.move.squaredNorm() > 0 || step.angle != 0) {
       act("Vector field", [&] {
         const double t0 = glfwGetTime();
         const VfStepResult res = apply_stroke_step(scene_.vf_positions, tool, step);
@@ -332,6 +341,7 @@ void App::vf_draw_panel() {
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Back to the deformation the strokes started from (Ctrl+Z brings them back).");
+  ls_draw_panel();
 }
 
 }  // namespace cd::editor
