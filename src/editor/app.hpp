@@ -117,6 +117,7 @@ struct VfUi {
   double last_step_ms = 0.0;
   bool level_set = false;            // "Volume (level set)": strokes move a level set instead
   int ls_voxels_per_diagonal = 128;  // its voxel size (the command line's default is 256)
+  float ls_toggle_center[2] = {0, 0};  // centre of the toggle (window pixels; tests)
 };
 
 // The level set of the vector-field mode and the surface extracted from it.

@@ -133,6 +133,8 @@ void App::ls_draw_panel() {
   bool on = vf_.level_set;
   ImGui::BeginDisabled(!scene_.mesh);
   if (ImGui::Checkbox("Volume (level set)", &on)) ls_set_enabled(on);
+  vf_.ls_toggle_center[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
+  vf_.ls_toggle_center[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Strokes move a voxel level set of the surface (OpenVDB) instead of the mesh's vertices: "

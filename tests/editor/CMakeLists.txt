@@ -26,7 +26,7 @@ foreach(name Screenshot EndToEnd Responsiveness BadFile)
   set_tests_properties(editor.${name} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()
 foreach(name SaveReplayOpen Recovery BadSession SoftSelection Keyframes AutoCage QuitKeepsWork AskBeforeReplacing
-             VectorFieldStrokesInSession)
+             VectorFieldStrokesInSession VectorFieldLevelSet)
   add_test(NAME editor.project.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Project.${name})

@@ -367,6 +367,45 @@ TEST(Project, AutoCage) {
   EXPECT_EQ(s1.value("error", std::string()), "");
 }
 
+// Mode 5's "Volume (level set)": the toggle voxelises the surface on the
+// worker; a drag on the surface advects it in sub-strokes while the editor
+// keeps drawing frames; the surface keeps its volume; the mesh's strokes are
+// untouched.
+TEST(Project, VectorFieldLevelSet) {
+  const fs::path dir = make_workdir("levelset");
+  Editor ed(dir, {});
+  settled_default_scene(ed);
+  xdo("key 5");
+  const json s0 = ed.wait_for([](const json& s) { return s["mode"] == "vfield"; }, 10s, "vector-field mode");
+  if (!s0.contains("level_set")) GTEST_SKIP() << "built without OpenVDB";
+  const auto t = vec(s0["level_set"]["toggle"]);
+  auto [tx, ty] = ed.screen(s0, t[0], t[1]);
+  move_to(tx, ty);
+  xdo("click 1");
+  const json s1 = ed.wait_for(
+      [](const json& s) {
+        return s["level_set"]["enabled"].get<bool>() && !s["level_set"]["running"].get<bool>() &&
+               s["level_set"]["triangles"].get<int>() > 0;
+      },
+      120s, "the level set voxelised");
+  EXPECT_GT(s1["level_set"]["voxels"].get<long long>(), 1000);
+  const double v0 = s1["level_set"]["volume0"].get<double>();
+  EXPECT_GT(v0, 0.0);
+  const auto vp = vec(s1["viewport"]);
+  auto [x0, y0] = ed.screen(s1, vp[0] + 0.5 * vp[2], vp[1] + 0.5 * vp[3]);
+  drag(x0, y0, x0 + 40, y0 - 20);
+  const json s2 = ed.wait_for(
+      [](const json& s) {
+        return s["level_set"]["steps"].get<int>() > 0 && !s["level_set"]["running"].get<bool>() &&
+               s["level_set"]["pending_steps"].get<int>() == 0 && !s["vf"]["stroking"].get<bool>();
+      },
+      300s, "the stroke advected");
+  EXPECT_TRUE(s2["vf"]["placed"].get<bool>());
+  EXPECT_EQ(s2["vf"]["strokes"], 0) << "level-set strokes do not move the mesh";
+  EXPECT_NEAR(s2["level_set"]["volume"].get<double>(), v0, 0.02 * v0);
+  EXPECT_EQ(s2.value("error", std::string()), "");
+}
+
 // Opening another mesh over unsaved changes asks first; Cancel keeps the edit.
 TEST(Project, AskBeforeReplacing) {
   const fs::path dir = make_workdir("replace");
