@@ -376,9 +376,14 @@ TEST(Project, VectorFieldLevelSet) {
   Editor ed(dir, {});
   settled_default_scene(ed);
   xdo("key 5");
-  const json s0 = ed.wait_for([](const json& s) { return s["mode"] == "vfield"; }, 10s, "vector-field mode");
-  if (!s0.contains("level_set")) GTEST_SKIP() << "built without OpenVDB";
-  const auto t = vec(s0["level_set"]["toggle"]);
+  // the toggle's position is known once the mode's panel has been laid out
+  const json s0 = ed.wait_for(
+      [](const json& s) {
+        return s["mode"] == "vfield" && s.contains("level_set") && vec(s["level_set"]["toggle"])[1] > 0;
+      },
+      10s, "vector-field mode and its panel");
+  std::this_thread::sleep_for(300ms);
+  const auto t = vec(ed.state()["level_set"]["toggle"]);
   auto [tx, ty] = ed.screen(s0, t[0], t[1]);
   move_to(tx, ty);
   xdo("click 1");
