@@ -17,8 +17,8 @@
 // OpenVDB's most accurate combination (its default is TVD-RK2); the time
 // step is CFL-limited (dt ≤ CFL·h / max|u|, CFL = 1/√3 for TVD-RK3, u
 // sampled at every active voxel at the start of the sub-step), and the
-// narrow band is re-tracked and renormalised (|∇g| = 1, first-order
-// upwind, TVD-RK1 pseudo-time, OpenVDB's LevelSetTracker) after every CFL
+// narrow band is re-tracked and renormalised (|∇g| = 1, HJ-WENO5
+// gradients, TVD-RK1 pseudo-time, OpenVDB's LevelSetTracker) after every CFL
 // sub-step, so the grid stays a distance field.
 //
 // The OpenVDB types stay behind a pimpl: including this header pulls in
