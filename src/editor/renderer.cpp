@@ -388,6 +388,8 @@ void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int 
     glDrawArrays(GL_LINES, 0, gh_count_);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+  }
+
   if (so_count_ > 0) {  // opaque, depth-tested and depth-writing, colours lit by the caller
     glUseProgram(flat_prog_.id);
     glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
