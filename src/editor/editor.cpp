@@ -253,7 +253,7 @@ void App::frame() {
   // (a message that expires, the autosave check).
   const double now0 = glfwGetTime();
   const bool tasks = binder_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
-                     sequence_task_.running();
+                     sequence_task_.running() || ls_task_.running() || lv_.binder.running() || lv_.checker.running();
   const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < 0.3 ||
                          !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
   if (redraw_frames_ > 0) --redraw_frames_;
@@ -416,7 +416,7 @@ void App::render_scene() {
   const glm::mat4 VP(camera_.view_projection(vp));
   const glm::mat4 V(camera_.view());
   DrawSettings s;
-  s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr;
+  s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr && !ls_shown();  // the level set replaces it
   s.flat = ui_.flat;
   s.wireframe = ui_.wireframe;
   s.use_colors = ui_.weight_view && binding_usable();
