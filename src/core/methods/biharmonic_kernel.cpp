@@ -4,13 +4,7 @@
 
 #include <cmath>
 
-// Vector variants from glibc's libmvec, so the triangle loop vectorises.
-#if !defined(__clang__)  // clang (the fuzz build) takes the scalar calls
-#pragma omp declare simd notinbranch
-extern "C" double log(double) noexcept;
-#pragma omp declare simd notinbranch
-extern "C" double atan2(double, double) noexcept;
-#endif
+#include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
 
 namespace cd::bh {
 

@@ -12,14 +12,7 @@
 #include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
 
-// Vector variants from glibc's libmvec, so the triangle loop of green_point_simd
-// vectorises (GCC calls _ZGV*_log / _ZGV*_atan2 per group of SIMD lanes).
-#if !defined(__clang__)  // clang (the fuzz build) takes the scalar calls
-#pragma omp declare simd notinbranch
-extern "C" double log(double) noexcept;
-#pragma omp declare simd notinbranch
-extern "C" double atan2(double, double) noexcept;
-#endif
+#include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
 
 namespace cd {
 

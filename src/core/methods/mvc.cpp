@@ -13,12 +13,7 @@
 #include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
 
-// Vector variants of atan2 from glibc's libmvec, so the triangle loop below
-// vectorises (GCC calls _ZGV*_atan2 for each SIMD lane group).
-#if !defined(__clang__)  // clang (the fuzz build) takes the scalar calls
-#pragma omp declare simd notinbranch
-extern "C" double atan2(double, double) noexcept;
-#endif
+#include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
 
 namespace cd {
 
