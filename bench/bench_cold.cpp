@@ -37,8 +37,8 @@ void set_cold(bool cold) {
   malloc_trim(0);
 }
 
-// state.range(0): 1 cold, 0 warm. name: mvc, green, harmonic, ffd (Bernstein)
-// or ffd-bspline.
+// state.range(0): 1 cold, 0 warm. name: a method's name, ffd (Bernstein) or
+// ffd-bspline.
 void Bind(benchmark::State& state, const std::string& name) {
   const bool cold = state.range(0) != 0;
   const std::string method = name.rfind("ffd", 0) == 0 ? "ffd" : name;
@@ -74,11 +74,17 @@ void GreenBind(benchmark::State& s) { Bind(s, "green"); }
 void HarmonicBind32(benchmark::State& s) { Bind(s, "harmonic"); }
 void FfdBernsteinBind(benchmark::State& s) { Bind(s, "ffd"); }
 void FfdBsplineBind(benchmark::State& s) { Bind(s, "ffd-bspline"); }
+void QmvcBind(benchmark::State& s) { Bind(s, "qmvc"); }
+void WachspressBind(benchmark::State& s) { Bind(s, "wachspress"); }
+void BiharmonicBind(benchmark::State& s) { Bind(s, "biharmonic"); }
 BENCHMARK(MvcBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(GreenBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(HarmonicBind32)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(FfdBernsteinBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(FfdBsplineBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(QmvcBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(WachspressBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BiharmonicBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace
 

@@ -81,70 +81,111 @@ void for_rows(int n, double work, Body&& body) {
                     tbb::simple_partitioner());
 }
 
-}  // namespace
-
-void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out) {
-  const int n = static_cast<int>(W.rows());
-  const int c = static_cast<int>(W.cols());
-  out.resize(n, 3);
-  // Structure of arrays for the posed points, so the inner loop is three
-  // contiguous fused multiply-adds per weight that the compiler vectorises.
-  std::vector<float> cx(c), cy(c), cz(c);
-  for (int j = 0; j < c; ++j) {
-    cx[j] = C(j, 0);
-    cy[j] = C(j, 1);
-    cz[j] = C(j, 2);
+// Where the per-frame kernel puts row v's displacement d: D itself (float),
+// or the deformed position V_rest + d in float (rounded once) or double.
+// V_rest and the outputs are row-major #V by 3.
+struct RowSink {
+  const double* rest = nullptr;  // V_rest, or null to store d
+  float* f = nullptr;            // float output, or null
+  double* d = nullptr;           // double output (with rest), or null
+  void operator()(std::ptrdiff_t v, float x, float y, float z) const {
+    const std::ptrdiff_t i = 3 * v;
+    if (!rest) {
+      f[i] = x, f[i + 1] = y, f[i + 2] = z;
+    } else if (d) {
+      d[i] = rest[i] + x, d[i + 1] = rest[i + 1] + y, d[i + 2] = rest[i + 2] + z;
+    } else {
+      f[i] = static_cast<float>(rest[i] + x);
+      f[i + 1] = static_cast<float>(rest[i + 1] + y);
+      f[i + 2] = static_cast<float>(rest[i + 2] + z);
+    }
   }
-  const float* px = cx.data();
-  const float* py = cy.data();
-  const float* pz = cz.data();
-  const float* w = W.data();
-  float* o = out.data();
-  // Captured by value and copied to restrict locals: through captured
-  // references GCC reloads the pointers in the inner loop and vectorises it
-  // with gathers, ten times slower than contiguous loads.
-  for_rows(n, double(n) * c, [=](int begin, int end) {
-    const float* __restrict lx = px;
-    const float* __restrict ly = py;
-    const float* __restrict lz = pz;
-    float* __restrict lo = o;
-    for (int v = begin; v < end; ++v) {
-      const float* __restrict row = w + static_cast<std::ptrdiff_t>(v) * c;
-      float sx = 0.f, sy = 0.f, sz = 0.f;
+};
+
+// A dense row-major matrix (#V by k) and k points as a structure of arrays,
+// so a row's product is three contiguous fused multiply-adds per weight.
+struct DenseTerm {
+  const float* w = nullptr;  // null: no such term
+  int cols = 0;
+  std::vector<float> x, y, z;
+  DenseTerm() = default;
+  DenseTerm(const MatrixXfR& W, const MatrixX3f& C) : cols(static_cast<int>(W.cols())) {
+    if (W.size() == 0) return;
+    w = W.data();
+    x.resize(cols), y.resize(cols), z.resize(cols);
+    for (int j = 0; j < cols; ++j) x[j] = C(j, 0), y[j] = C(j, 1), z[j] = C(j, 2);
+  }
+};
+
+// Adds row v of a dense term times its points to (sx, sy, sz). The pointers
+// are copied to restrict locals: through references GCC reloads them in the
+// inner loop and vectorises it with gathers, ten times slower than
+// contiguous loads.
+inline void dense_row(const float* w, int c, const float* px, const float* py, const float* pz,
+                      std::ptrdiff_t v, float& ox, float& oy, float& oz) {
+  const float* __restrict row = w + v * c;
+  const float* __restrict lx = px;
+  const float* __restrict ly = py;
+  const float* __restrict lz = pz;
+  float sx = 0.f, sy = 0.f, sz = 0.f;
 #pragma omp simd reduction(+ : sx, sy, sz)
-      for (int j = 0; j < c; ++j) {
-        sx += row[j] * lx[j];
-        sy += row[j] * ly[j];
-        sz += row[j] * lz[j];
+  for (int j = 0; j < c; ++j) {
+    sx += row[j] * lx[j];
+    sy += row[j] * ly[j];
+    sz += row[j] * lz[j];
+  }
+  ox += sx, oy += sy, oz += sz;
+}
+
+// The per-frame kernel, one pass over the rows: sink(v, W_v dC + Psi_v dN)
+// with W dense or sparse (row-major #V by #C, dC #C by 3) and Psi dense
+// (#V by #T, dN #T by 3) or absent. Run as oneTBB tasks when large.
+void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eigen::RowMajor>& Ws,
+                const MatrixX3f& dC, const MatrixXfR& Psi, const MatrixX3f& dN, RowSink sink) {
+  const DenseTerm wd(Wd, dC);
+  const DenseTerm psi(Psi, dN);
+  const bool sparse = Wd.size() == 0 && Ws.nonZeros() > 0;
+  std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> c4;
+  if (sparse) {
+    // Points padded to 4 floats: each nonzero is one aligned 16-byte load
+    // and one 4-wide multiply-add instead of three scalar gathers.
+    c4.resize(dC.rows());
+    for (int j = 0; j < dC.rows(); ++j) c4[j] << dC(j, 0), dC(j, 1), dC(j, 2), 0.f;
+  }
+  const int* outer = sparse ? Ws.outerIndexPtr() : nullptr;
+  const int* inner = sparse ? Ws.innerIndexPtr() : nullptr;
+  const float* val = sparse ? Ws.valuePtr() : nullptr;
+  const Eigen::Vector4f* pts = c4.data();
+  const float* w = wd.w;
+  const int wc = wd.cols;
+  const float *wx = wd.x.data(), *wy = wd.y.data(), *wz = wd.z.data();
+  const float* pw = psi.w;
+  const int pc = psi.cols;
+  const float *qx = psi.x.data(), *qy = psi.y.data(), *qz = psi.z.data();
+  const double work = (w ? double(n) * wc : 4.0 * Ws.nonZeros()) + (pw ? double(n) * pc : 0.0);
+  for_rows(n, work, [=](int begin, int end) {
+    for (std::ptrdiff_t v = begin; v < end; ++v) {
+      float x = 0.f, y = 0.f, z = 0.f;
+      if (w) {
+        dense_row(w, wc, wx, wy, wz, v, x, y, z);
+      } else if (outer) {
+        Eigen::Vector4f acc = Eigen::Vector4f::Zero();
+        for (int k = outer[v]; k < outer[v + 1]; ++k) acc += val[k] * pts[inner[k]];
+        x = acc[0], y = acc[1], z = acc[2];
       }
-      lo[3 * v] = sx;
-      lo[3 * v + 1] = sy;
-      lo[3 * v + 2] = sz;
+      if (pw) dense_row(pw, pc, qx, qy, qz, v, x, y, z);
+      sink(v, x, y, z);
     }
   });
 }
 
-void sparse_times_points_add(const Eigen::SparseMatrix<float, Eigen::RowMajor>& W,
-                             const MatrixX3f& C, MatrixX3f& out) {
-  const int n = static_cast<int>(W.rows());
-  const int* outer = W.outerIndexPtr();
-  const int* inner = W.innerIndexPtr();
-  const float* val = W.valuePtr();
-  // Points padded to 4 floats: each nonzero is one aligned 16-byte load and
-  // one 4-wide multiply-add instead of three scalar gathers.
-  std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> c4(C.rows());
-  for (int j = 0; j < C.rows(); ++j) c4[j] << C(j, 0), C(j, 1), C(j, 2), 0.f;
-  float* o = out.data();
-  const Eigen::Vector4f* pts = c4.data();
-  for_rows(n, 4.0 * W.nonZeros(), [=](int begin, int end) {
-    for (int v = begin; v < end; ++v) {
-      Eigen::Vector4f acc = Eigen::Vector4f::Zero();
-      for (int k = outer[v]; k < outer[v + 1]; ++k) acc += val[k] * pts[inner[k]];
-      o[3 * v] += acc[0];
-      o[3 * v + 1] += acc[1];
-      o[3 * v + 2] += acc[2];
-    }
-  });
+}  // namespace
+
+void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out) {
+  out.resize(W.rows(), 3);
+  RowSink sink;
+  sink.f = out.data();
+  apply_rows(static_cast<int>(W.rows()), W, {}, C, {}, {}, sink);
 }
 
 Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions& options,
@@ -171,43 +212,46 @@ Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions&
   return b;
 }
 
-void Deformer::displacement(const Binding& b, const Control& posed, MatrixX3f& D) const {
+namespace {
+
+// sink(v, d_v) for every vertex's displacement d = W (C' - C_rest) [+ Psi
+// (N' - N_rest)] under the posed control. The control's displacement is
+// formed in double, then float: exactly zero where a point did not move,
+// whatever its distance from the origin.
+void apply_binding(const Deformer& method, const Binding& b, const Control& posed, RowSink sink) {
   if (posed.num_points() != b.num_controls || b.rest.num_points() != b.num_controls)
     throw InvalidInput("the posed control has " + std::to_string(posed.num_points()) +
                        " points but the binding expects " + std::to_string(b.num_controls) +
                        "; rebind or load a matching pose.");
-  // The control's displacement in double, then float: exactly zero where a
-  // point did not move, whatever its distance from the origin.
   const MatrixX3f dC = (posed.points - b.rest.points).cast<float>();
-  if (b.dense.size() > 0) {
-    dense_times_points(b.dense, dC, D);
-  } else {
-    D.setZero(b.num_vertices, 3);
-    if (b.sparse.nonZeros() > 0) sparse_times_points_add(b.sparse, dC, D);
-  }
-  if (b.psi.size() > 0) {
-    const MatrixX3f dN = normal_terms(b, posed).cast<float>();
-    thread_local MatrixX3f tmp;
-    dense_times_points(b.psi, dN, tmp);
-    D += tmp;
-  }
+  MatrixX3f dN;
+  if (b.psi.size() > 0) dN = method.normal_terms(b, posed).cast<float>();
+  apply_rows(b.num_vertices, b.dense, b.sparse, dC, b.psi, dN, sink);
+}
+
+}  // namespace
+
+void Deformer::displacement(const Binding& b, const Control& posed, MatrixX3f& D) const {
+  D.resize(b.num_vertices, 3);
+  RowSink sink;
+  sink.f = D.data();
+  apply_binding(*this, b, posed, sink);
 }
 
 void Deformer::deform(const Binding& b, const Control& posed, MatrixX3d& P) const {
-  thread_local MatrixX3f D;
-  displacement(b, posed, D);
-  P = b.rest_vertices + D.cast<double>();
+  P.resize(b.num_vertices, 3);
+  RowSink sink;
+  sink.rest = b.rest_vertices.data();
+  sink.d = P.data();
+  apply_binding(*this, b, posed, sink);
 }
 
 void Deformer::deform(const Binding& b, const Control& posed, MatrixX3f& P) const {
-  thread_local MatrixX3f D;
-  displacement(b, posed, D);
   P.resize(b.num_vertices, 3);
-  const double* r = b.rest_vertices.data();
-  const float* d = D.data();
-  float* p = P.data();
-  const std::ptrdiff_t n = 3 * static_cast<std::ptrdiff_t>(b.num_vertices);
-  for (std::ptrdiff_t i = 0; i < n; ++i) p[i] = static_cast<float>(r[i] + d[i]);
+  RowSink sink;
+  sink.rest = b.rest_vertices.data();
+  sink.f = P.data();
+  apply_binding(*this, b, posed, sink);
 }
 
 }  // namespace cd

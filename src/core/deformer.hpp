@@ -105,8 +105,5 @@ const Deformer* find_deformer(std::string_view name);
 // barrier that waits for a descheduled thread); the per-frame kernel
 // (memory-bound on W).
 void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out);
-// out += W * C for a sparse row-major W.
-void sparse_times_points_add(const Eigen::SparseMatrix<float, Eigen::RowMajor>& W,
-                             const MatrixX3f& C, MatrixX3f& out);
 
 }  // namespace cd
