@@ -108,7 +108,7 @@ const CommandRegistrar registrar("deform", [](CLI::App& app) -> std::function<in
       ->required();
   sub->add_option("--pose", args->pose,
                   "The rest control with its points moved (same count and order); default: rest");
-  sub->add_option("--method", args->method, "mvc | qmvc | wachspress | harmonic | green | biharmonic | biharmonic_exact | ffd")->capture_default_str();
+  sub->add_option("--method", args->method, "mvc | qmvc | qgc | wachspress | harmonic | green | biharmonic | biharmonic_exact | ffd")->capture_default_str();
   sub->add_option("-o,--output", args->out, "Deformed mesh, OBJ (written atomically)");
   sub->add_option("--grid", args->grid, "Harmonic: resolution N as Blender's Mesh Deform 2^precision (N + 2 cells per axis, about N - 2 across the cage's longest side; 8..256)")
       ->capture_default_str();

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame-log", frame_log_path, "Write one line per frame with its time in ms to this file");
   std::string editor_method, state_path;
   int editor_grid = 0;
-  app.add_option("--method", editor_method, "Editor: initial method (ffd, mvc, harmonic, green, vfield, qmvc, wachspress, biharmonic, biharmonic_exact)");
+  app.add_option("--method", editor_method, "Editor: initial method (ffd, mvc, harmonic, green, vfield, qmvc, qgc, wachspress, biharmonic, biharmonic_exact)");
   app.add_option("--grid", editor_grid, "Editor: harmonic grid resolution (default 64)");
   app.add_option("--state-file", state_path, "Editor test hook: write a JSON snapshot after each change")
       ->group("");

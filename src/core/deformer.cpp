@@ -15,6 +15,7 @@ namespace cd {
 std::unique_ptr<Deformer> make_mvc_deformer();
 // REGISTRY-DECLARATIONS (one line per method; keep this marker)
 std::unique_ptr<Deformer> make_qmvc_deformer();
+std::unique_ptr<Deformer> make_qgc_deformer();
 std::unique_ptr<Deformer> make_wachspress_deformer();
 std::unique_ptr<Deformer> make_biharmonic_deformer();
 std::unique_ptr<Deformer> make_biharmonic_exact_deformer();
@@ -34,6 +35,7 @@ const std::vector<const Deformer*>& all_deformers() {
     v.push_back(make_harmonic_deformer());
     v.push_back(make_green_deformer());
     v.push_back(make_qmvc_deformer());
+    v.push_back(make_qgc_deformer());
     return v;
   }();
   static const std::vector<const Deformer*> view = [] {

@@ -34,7 +34,8 @@ const std::vector<ModeInfo>& modes() {
       {Mode::Green, "green", "Green", "4"},
       {Mode::VectorField, "vfield", "Vector field", "5"},
       {Mode::Qmvc, "qmvc", "Quad mean value (QMVC)", "6"},
-      // Keys 1-5 index this list; the methods below have no key.
+      // Keys 1-6 index this list; the methods below have no key.
+      {Mode::Qgc, "qgc", "Quad Green (QGC)", ""},
       {Mode::Wachspress, "wachspress", "Wachspress (convex)", ""},
       {Mode::Biharmonic, "biharmonic", "Biharmonic (Thiery et al.)", ""},
       {Mode::BiharmonicExact, "biharmonic_exact", "Biharmonic, exact normals", ""},

@@ -36,7 +36,7 @@
 
 namespace cd::editor {
 
-enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress, Biharmonic, BiharmonicExact };
+enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress, Biharmonic, BiharmonicExact, Qgc };
 struct ModeInfo {
   Mode mode;
   const char* method;  // registry name

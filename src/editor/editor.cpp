@@ -168,7 +168,7 @@ int App::run() {
         found = true;
       }
     if (!found) {
-      std::cerr << "error: unknown method '" << options_.method << "'; use ffd, mvc, harmonic, green, qmvc, wachspress, biharmonic, biharmonic_exact or vfield.\n";
+      std::cerr << "error: unknown method '" << options_.method << "'; use ffd, mvc, harmonic, green, qmvc, qgc, wachspress, biharmonic, biharmonic_exact or vfield.\n";
       return 2;
     }
   }

@@ -190,6 +190,10 @@ void App::draw_side_panel() {
   } else if (ui_.mode == Mode::Qmvc) {
     ImGui::TextDisabled("QUAD MEAN VALUE COORDINATES");
     ImGui::TextWrapped("Bilinear on each quad as drawn: no diagonal is chosen for you.");
+  } else if (ui_.mode == Mode::Qgc) {
+    ImGui::TextDisabled("QUAD GREEN COORDINATES");
+    ImGui::TextWrapped("Green coordinates on each quad as drawn (bilinear, four normal weights per quad): "
+                       "near-conformal, no diagonal chosen for you.");
   } else if (ui_.mode == Mode::Wachspress) {
     ImGui::TextDisabled("WACHSPRESS COORDINATES");
     ImGui::TextWrapped("Rational, positive weights for convex cages (trilinear on a box); only the "

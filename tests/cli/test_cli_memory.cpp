@@ -29,7 +29,7 @@ TEST(CliMemory, EveryMethodRefusesABindOverTheBudgetBeforeAllocating) {
     f << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
   }
   for (const std::string method :
-       {"mvc", "qmvc", "wachspress", "green", "biharmonic", "biharmonic_exact", "harmonic"}) {
+       {"mvc", "qmvc", "qgc", "wachspress", "green", "biharmonic", "biharmonic_exact", "harmonic"}) {
     SCOPED_TRACE(method);
     const std::string out = dir + "/" + method + ".obj";
     // The cow's 2,903 vertices x 8 cage points are 93 kB of float weights

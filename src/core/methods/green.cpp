@@ -512,6 +512,11 @@ GreenCoordinates green_coordinates_impl(const MatrixX3d& X, const MatrixX3d& CV,
 }
 }  // namespace
 
+void green_triangle_terms(const Eigen::Vector3d v[3], const Eigen::Vector3d& n, double& psi,
+                          double add[3]) {
+  reference_triangle(v, n, psi, add);
+}
+
 GreenCoordinates green_coordinates(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF,
                                    Progress& progress) {
   return green_coordinates_impl(X, CV, CF, progress, false);

@@ -36,6 +36,14 @@ GreenCoordinates green_coordinates(const MatrixX3d& X, const MatrixX3d& CV, cons
 GreenCoordinates green_coordinates_reference(const MatrixX3d& X, const MatrixX3d& CV,
                                              const MatrixX3i& CF);
 
+// One triangle of the paper's pseudocode (its appendix, scalar, in double):
+// v its corners relative to the point eta, n its unit outward normal. Sets
+// psi (the triangle's psi_j) and add (its three additions to phi at v[0..2]).
+// Quad Green coordinates use it for the triangles of a tri-quad cage and for
+// the flat pieces of their quads' parameter subdivision.
+void green_triangle_terms(const Eigen::Vector3d v[3], const Eigen::Vector3d& n, double& psi,
+                          double add[3]);
+
 // The posed cage's scaled normals s_j n(t'_j) (#T by 3): n the unit normal of
 // posed triangle j, s_j = sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2) /
 // (sqrt(8) area(t_j)) with u, v the rest edges v2-v1, v3-v1 and u', v' the
