@@ -1,6 +1,7 @@
 // The real binary with quad Green coordinates: `deform --method qgc` on a
 // bent quad cage around the cow writes the mesh, keeps the quads (no split
-// note), reports its stats and reproduces a similarity of the cage.
+// note), reports its stats and reproduces a similarity of the cage; a saved
+// session with the method replays to the same similarity.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "cli/cli_util.hpp"
+#include "core/session.hpp"
 #include "test_util.hpp"
 
 namespace cd {
@@ -25,16 +27,45 @@ std::string box_obj(const MatrixX3d& P) {
   return o.str();
 }
 
-TEST(CliQgc, DeformWritesTheMeshAndReproducesASimilarity) {
-  const std::string dir = test::temp_dir("cli-qgc");
-  const Mesh& cow = test::test_mesh("cow");
+// The cow's box, 5 % of its diagonal larger, with its top corner (row 6)
+// pulled out so three quads bend.
+MatrixX3d bent_box(const Mesh& cow) {
   const Box box = bounding_box(cow.V);
   const double diag = box.diagonal();
   const Eigen::Vector3d lo = box.min.array() - 0.05 * diag, hi = box.max.array() + 0.05 * diag;
   MatrixX3d P(8, 3);
   P << lo.x(), lo.y(), lo.z(), hi.x(), lo.y(), lo.z(), hi.x(), hi.y(), lo.z(), lo.x(), hi.y(), lo.z(),
       lo.x(), lo.y(), hi.z(), hi.x(), lo.y(), hi.z(), hi.x(), hi.y(), hi.z(), lo.x(), hi.y(), hi.z();
-  P.row(6) += 0.2 * diag * Eigen::RowVector3d(1, 0.5, 1).normalized();  // three quads bend
+  P.row(6) += 0.2 * diag * Eigen::RowVector3d(1, 0.5, 1).normalized();
+  return P;
+}
+
+TEST(CliQgc, ASessionWithTheMethodReplaysASimilarity) {
+  const std::string dir = test::temp_dir("cli-qgc-session");
+  const Mesh& cow = test::test_mesh("cow");
+  const double diag = bounding_box(cow.V).diagonal();
+  const MatrixX3d P = bent_box(cow);
+  std::ofstream(dir + "/cage.obj") << box_obj(P);
+  const Eigen::Matrix3d R = 0.7 * Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Session s;
+  s.mesh_path = test::data_path("cow.off");
+  s.control_path = dir + "/cage.obj";
+  s.method = "qgc";
+  s.posed_points = P * R.transpose();
+  save_session(dir + "/s.json", s);
+  const auto r = test::run_cli("session " + dir + "/s.json -o " + dir + "/out.obj", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Mesh res = read_mesh(dir + "/out.obj");
+  ASSERT_EQ(res.num_vertices(), cow.num_vertices());
+  EXPECT_LT((res.V - cow.V * R.transpose()).rowwise().norm().maxCoeff(), 1e-4 * diag);
+  fs::remove_all(dir);
+}
+
+TEST(CliQgc, DeformWritesTheMeshAndReproducesASimilarity) {
+  const std::string dir = test::temp_dir("cli-qgc");
+  const Mesh& cow = test::test_mesh("cow");
+  const double diag = bounding_box(cow.V).diagonal();
+  const MatrixX3d P = bent_box(cow);
   std::ofstream(dir + "/cage.obj") << box_obj(P);
   const Eigen::Matrix3d R = 1.3 * Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   const Eigen::RowVector3d t(0.4 * diag, -0.1 * diag, 0.0);

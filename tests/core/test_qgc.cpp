@@ -134,7 +134,9 @@ TEST(Qgc, SimilarityReproducedOnARealMeshInABentQuadCage) {
   const Similarity f;
   EXPECT_EQ((cd::qgc_deform(gc, mesh.V, c.points, c.points, c.polygons) - mesh.V).cwiseAbs().maxCoeff(), 0.0);
   const MatrixX3d P = cd::qgc_deform(gc, mesh.V, c.points, f.apply(c.points), c.polygons);
-  EXPECT_LT((P - f.apply(mesh.V)).rowwise().norm().maxCoeff(), 1e-6 * diag * f.s);
+  const double err = (P - f.apply(mesh.V)).rowwise().norm().maxCoeff();
+  std::cout << "armadillo, similarity by QGC in double: " << err / (diag * f.s) << " of the posed diagonal\n";
+  EXPECT_LT(err, 1e-6 * diag * f.s);
 
   // Through the seam (weights stored in float): the rest pose is exact.
   const cd::Deformer* d = cd::find_deformer("qgc");
@@ -151,7 +153,9 @@ TEST(Qgc, SimilarityReproducedOnARealMeshInABentQuadCage) {
   posed.points = f.apply(c.points);
   MatrixX3d Pf;
   d->deform(b, posed, Pf);
-  EXPECT_LT((Pf - f.apply(mesh.V)).rowwise().norm().maxCoeff(), 2e-5 * diag * f.s);
+  const double errf = (Pf - f.apply(mesh.V)).rowwise().norm().maxCoeff();
+  std::cout << "through the seam (float weights): " << errf / (diag * f.s) << "\n";
+  EXPECT_LT(errf, 1e-6 * diag * f.s);
 }
 
 TEST(Qgc, SimilarityReproducedWithin1e9OfQuadPlanes) {

@@ -556,12 +556,16 @@ MatrixX3d green_deform(const GreenCoordinates& gc, const MatrixX3d& X, const Mat
   // Row by row (not one GEMM): keeps double precision per point and avoids
   // Eigen's AVX-512 GEMM kernel, which GCC 12 warns about falsely.
   const MatrixX3d dN = green_scaled_normals(rest, posed, F) - green_scaled_normals(rest, rest, F);
-  const MatrixX3d dC = posed - rest;
+  return green_displace(gc.phi, gc.psi, X, posed - rest, dN);
+}
+
+MatrixX3d green_displace(const MatrixXdR& phi, const MatrixXdR& psi, const MatrixX3d& X,
+                         const MatrixX3d& dC, const MatrixX3d& dN) {
   MatrixX3d P(X.rows(), 3);
   for (int v = 0; v < X.rows(); ++v) {
     Eigen::RowVector3d s = X.row(v);
-    for (int i = 0; i < dC.rows(); ++i) s += gc.phi(v, i) * dC.row(i);
-    for (int j = 0; j < dN.rows(); ++j) s += gc.psi(v, j) * dN.row(j);
+    for (int i = 0; i < dC.rows(); ++i) s += phi(v, i) * dC.row(i);
+    for (int j = 0; j < dN.rows(); ++j) s += psi(v, j) * dN.row(j);
     P.row(v) = s;
   }
   return P;

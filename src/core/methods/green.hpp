@@ -57,4 +57,10 @@ MatrixX3d green_scaled_normals(const MatrixX3d& rest, const MatrixX3d& posed,
 MatrixX3d green_deform(const GreenCoordinates& gc, const MatrixX3d& X, const MatrixX3d& rest,
                        const MatrixX3d& posed, const MatrixX3i& F);
 
+// X + phi dC + psi dN row by row in double (#X by 3): phi #X by #C, dC #C by
+// 3 (posed - rest points), psi #X by #N, dN #N by 3 (posed - rest normal
+// vectors). The deformation of Green-type coordinates, for tests and export.
+MatrixX3d green_displace(const MatrixXdR& phi, const MatrixXdR& psi, const MatrixX3d& X,
+                         const MatrixX3d& dC, const MatrixX3d& dN);
+
 }  // namespace cd

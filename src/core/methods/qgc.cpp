@@ -154,10 +154,19 @@ double plane_distance(const QuadFrame& f, const V3& m, const Cell& c, double rad
 // subdivision for points on the patch itself.
 constexpr double kGapRatio = 1e-3;
 constexpr int kHardDepth = 24;
+// The rules by distance: gauss points a side from ratio times the cell's
+// radius, gauss - 2 from kFar times that, gauss - 4 from kFar^2 times.
+constexpr double kFar = 2.0;
+struct Rules {
+  TensorRule tier[3];
+  explicit Rules(int gauss) {
+    for (int k = 0; k < 3; ++k) tier[k] = make_tensor_rule(std::max(1, gauss - 2 * k));
+  }
+};
 
 // phi_q0..3 and psi_q0..3 of the quad whose corners relative to eta are c,
 // by the quadtree of the header comment; out has 8 entries, overwritten.
-void quad_terms(const V3 c[4], const TensorRule& rule, const QgcOptions& o, double out[8]) {
+void quad_terms(const V3 c[4], const Rules& rules, const QgcOptions& o, double out[8]) {
   const QuadFrame f = make_frame(c);
   std::fill(out, out + 8, 0.0);
   struct Cell {
@@ -167,7 +176,7 @@ void quad_terms(const V3 c[4], const TensorRule& rule, const QgcOptions& o, doub
   Cell stack[4 * 64 + 4];
   int top = 0;
   stack[top++] = {0.0, 0.0, 1.0, 0};
-  const double r2 = o.ratio * o.ratio;
+  const double r2 = o.ratio * o.ratio, far2 = kFar * kFar * r2, farther2 = kFar * kFar * far2;
   while (top > 0) {
     const Cell cell = stack[--top];
     const double hh = 0.5 * cell.h;
@@ -177,8 +186,10 @@ void quad_terms(const V3 c[4], const TensorRule& rule, const QgcOptions& o, doub
       const V3 p = f.point(cell.u0 + (k == 1 || k == 2 ? cell.h : 0.0), cell.v0 + (k >= 2 ? cell.h : 0.0));
       rad2 = std::max(rad2, (p - m).squaredNorm());
     }
-    if (m.squaredNorm() >= r2 * rad2) {
-      gauss_cell(f, rule, cell.u0, cell.v0, cell.h, out);
+    const double d2 = m.squaredNorm();
+    if (d2 >= r2 * rad2) {
+      const int k = d2 >= farther2 * rad2 ? 2 : d2 >= far2 * rad2 ? 1 : 0;
+      gauss_cell(f, rules.tier[k], cell.u0, cell.v0, cell.h, out);
     } else if (cell.depth >= o.max_depth &&
                (cell.depth >= kHardDepth ||
                 flat_gap(f, cell.u0 + hh, cell.v0 + hh, cell.h) <= kGapRatio * plane_distance(f, m, cell, rad2))) {
@@ -224,7 +235,7 @@ TriQuadCage make_cage(const MatrixX3d& CV, const MatrixX4i& CP) {
 
 // The coordinates of one point: phi (#C) and psi (columns) overwritten.
 // Returns sum phi (the winding number, up to the quadrature's error).
-double qgc_point(const V3& eta, const MatrixX3d& CV, const TriQuadCage& cage, const TensorRule& rule,
+double qgc_point(const V3& eta, const MatrixX3d& CV, const TriQuadCage& cage, const Rules& rules,
                  const QgcOptions& o, double* phi, double* psi) {
   std::fill(phi, phi + CV.rows(), 0.0);
   for (int p = 0; p < cage.P.rows(); ++p) {
@@ -239,7 +250,7 @@ double qgc_point(const V3& eta, const MatrixX3d& CV, const TriQuadCage& cage, co
       V3 c[4];
       for (int k = 0; k < 4; ++k) c[k] = CV.row(cage.P(p, k)).transpose() - eta;
       double out[8];
-      quad_terms(c, rule, o, out);
+      quad_terms(c, rules, o, out);
       for (int k = 0; k < 4; ++k) {
         phi[cage.P(p, k)] += out[k];
         psi[col + k] = out[4 + k];
@@ -303,7 +314,7 @@ void qgc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX4i& CP, cons
   if (o.gauss < 1 || o.gauss > 64 || o.max_depth < 0 || o.max_depth > 60 || !(o.ratio >= 1.0))
     throw InvalidInput("quad Green coordinates need 1..64 Gauss points, a depth of 0..60 and a ratio >= 1.");
   const TriQuadCage cage = make_cage(CV, CP);
-  const TensorRule rule = make_tensor_rule(o.gauss);
+  const Rules rules(o.gauss);
   const int nx = static_cast<int>(X.rows()), nc = static_cast<int>(CV.rows());
   std::atomic<int> done{0};
   const int chunk = 32;
@@ -316,7 +327,7 @@ void qgc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX4i& CP, cons
       if (progress.cancelled()) continue;
       for (int v = ch * chunk; v < std::min(nx, (ch + 1) * chunk); ++v) {
         const V3 eta = X.row(v).transpose();
-        const double chi = qgc_point(eta, CV, cage, rule, o, phi.data(), psi.data());
+        const double chi = qgc_point(eta, CV, cage, rules, o, phi.data(), psi.data());
         extend_outside(eta, chi, CV, cage, phi.data(), psi.data());
         store(v, phi.data(), psi.data(), chi);
       }
@@ -426,15 +437,7 @@ MatrixX3d qgc_scaled_normals(const MatrixX3d& rest, const MatrixX3d& posed, cons
 MatrixX3d qgc_deform(const QuadGreenCoordinates& gc, const MatrixX3d& X, const MatrixX3d& rest,
                      const MatrixX3d& posed, const MatrixX4i& CP) {
   const MatrixX3d dN = qgc_scaled_normals(rest, posed, CP) - qgc_scaled_normals(rest, rest, CP);
-  const MatrixX3d dC = posed - rest;
-  MatrixX3d P(X.rows(), 3);
-  for (int v = 0; v < X.rows(); ++v) {
-    Eigen::RowVector3d s = X.row(v);
-    for (int i = 0; i < dC.rows(); ++i) s += gc.phi(v, i) * dC.row(i);
-    for (int j = 0; j < dN.rows(); ++j) s += gc.psi(v, j) * dN.row(j);
-    P.row(v) = s;
-  }
-  return P;
+  return green_displace(gc.phi, gc.psi, X, posed - rest, dN);
 }
 
 std::unique_ptr<Deformer> make_qgc_deformer();

@@ -16,11 +16,13 @@
 // triangle (c_k, c_{k+1}, c_{k-1}); a similarity (rotation R, scale s) makes
 // both s R n, so similarities are reproduced.
 //
-// Quadrature (the paper integrates over a subdivision of the quad's
-// parameter domain): the unit square is split as a quadtree; a cell is
+// Quadrature (as the paper, over a subdivision of the quad's parameter
+// square refined toward the point): the unit square is split as a quadtree; a cell is
 // integrated with the tensor Gauss-Legendre rule of `gauss` x `gauss` points
 // (exact for polynomials of degree 2 gauss - 1 in u and in v) once the point
-// is at least `ratio` times the cell's radius from its centre. Cells still too
+// is at least `ratio` times the cell's radius from its centre (gauss - 2
+// points a side from twice that distance, gauss - 4 from four times; the
+// figures below include them). Cells still too
 // close at depth `max_depth` (points within about ratio 2^-max_depth of the
 // quad's size from its surface) are replaced by the four flat triangles
 // joining their corners to their centre, whose integrals are Lipman's closed
@@ -31,8 +33,8 @@
 // which are straight, so the flat cells close up with the curved ones: the
 // integrated surface is always closed, and sum phi c + sum psi N = eta holds
 // to the Gauss rule's error alone, whatever the distance to a quad's plane
-// (no fallback changes a point's value there). At the defaults (6 x 6
-// points, ratio 2, depth 10) the identity's residual is 3e-10 of the cage's
+// (no fallback changes a point's value there). At the defaults (8 x 8
+// points, ratio 1.5, depth 10) the identity's residual is 3e-10 of the cage's
 // size and the weights are within 1e-7 of converged ones (3e-8 change
 // against 12 x 12 points, ratio 3, depth 16, points 1e-9 from twisted quads
 // included: tests/core/test_qgc.cpp). Corners renumbered cyclically give the
@@ -50,8 +52,8 @@
 namespace cd {
 
 struct QgcOptions {
-  int gauss = 6;        // Gauss-Legendre points per side of a cell (1..64)
-  double ratio = 2.0;   // a cell is integrated when |centre - eta| >= ratio * radius
+  int gauss = 8;        // Gauss-Legendre points per side of a cell (1..64)
+  double ratio = 1.5;   // a cell is integrated when |centre - eta| >= ratio * radius
   int max_depth = 10;   // quadtree depth after which near cells may be flat
 };
 
