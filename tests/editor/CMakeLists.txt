@@ -32,7 +32,7 @@ foreach(name SaveReplayOpen Recovery BadSession SoftSelection Keyframes AutoCage
             $<TARGET_FILE:editor_tests> --gtest_filter=Project.${name})
   set_tests_properties(editor.project.${name} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
-foreach(name DrawnWithoutDiagonals ExportPosedCageKeepsTheFaces)
+foreach(name DrawnWithoutDiagonals ExportPosedCageKeepsTheFaces QgcBindsTheCageAsDrawn)
   add_test(NAME editor.quads.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Quads.${name})

@@ -203,3 +203,21 @@ TEST(Quads, ExportPosedCageKeepsTheFaces) {
     for (int k = 0; k < 3; ++k) err = std::max(err, std::abs(exported.V(v, k) - posed[3 * v + k]));
   EXPECT_LT(err, 1e-9);
 }
+
+// Quad Green coordinates from the command line's --method: the editor selects
+// the method, binds the twisted quad cage with it, and says nothing about
+// splitting quads.
+TEST(Quads, QgcBindsTheCageAsDrawn) {
+  const fs::path dir = window_workdir("cagedeform_quads", "qgc");
+  const std::string cage_path = write_cage(dir / "quads.obj", cage_around_default_mesh());
+  const std::string png = (dir / "shot.png").string();
+  Editor ed(dir, {std::string(CAGEDEFORM_SOURCE_DIR) + "/assets/default_mesh.obj", cage_path, "--method", "qgc",
+                  "--screenshot", png});
+  ASSERT_EQ(ed.wait_exit(120s), 0) << slurp((dir / "stderr.txt").string());
+  const json s = ed.state();
+  ASSERT_FALSE(s.is_null());
+  EXPECT_EQ(s["mode"], "qgc");
+  EXPECT_EQ(s["binding_method"], "qgc");
+  EXPECT_TRUE(s["bound"].get<bool>());
+  EXPECT_EQ(slurp((dir / "stderr.txt").string()).find("split along its diagonal"), std::string::npos);
+}
