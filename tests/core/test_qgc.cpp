@@ -160,10 +160,17 @@ TEST(Qgc, SimilarityReproducedOnARealMeshInABentQuadCage) {
 
 TEST(Qgc, SimilarityReproducedWithin1e9OfQuadPlanes) {
   // The plain L (planar quads) and the bent one: points 1e-9 inside and
-  // 1e-9 outside each quad, and exactly on them.
+  // 1e-9 outside each quad, exactly on them, at the cage's vertices and at
+  // the midpoints of the quads' edges.
   for (const cd::Control& c : {cd::test::cube_union_cage({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), bent_l_cage()}) {
-    MatrixX3d X(3 * 4 * c.polygons.rows(), 3);
-    X << next_to_quads(c, 4, 1e-9, 9), next_to_quads(c, 4, -1e-9, 10), next_to_quads(c, 4, 0.0, 11);
+    const int nq = static_cast<int>(c.polygons.rows());
+    MatrixX3d X(3 * 4 * nq + c.points.rows() + 4 * nq, 3);
+    MatrixX3d mid(4 * nq, 3);
+    for (int p = 0; p < nq; ++p)
+      for (int k = 0; k < 4; ++k)
+        mid.row(4 * p + k) = 0.5 * (c.points.row(c.polygons(p, k)) + c.points.row(c.polygons(p, (k + 1) % 4)));
+    X << next_to_quads(c, 4, 1e-9, 9), next_to_quads(c, 4, -1e-9, 10), next_to_quads(c, 4, 0.0, 11), c.points,
+        mid;
     const cd::QuadGreenCoordinates gc = qgc(X, c);
     const Similarity f;
     const double diag = cd::bounding_box(c.points).diagonal();
@@ -186,6 +193,11 @@ TEST(Qgc, RenumberingQuadCornersChangesNothing) {
     for (int k = 0; k < 4; ++k)
       worst = std::max(worst, (a.psi.col(4 * p + (k + 1) % 4) - b.psi.col(4 * p + k)).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 1e-9);
+  // Triangle Green coordinates on the fan split see the other diagonal.
+  cd::Progress progress;
+  const cd::GreenCoordinates g = cd::green_coordinates(X, c.points, c.faces, progress);
+  const cd::GreenCoordinates gr = cd::green_coordinates(X, r.points, r.faces, progress);
+  EXPECT_GT((g.phi - gr.phi).cwiseAbs().maxCoeff(), 1e-3) << "the split should matter to Green";
 }
 
 TEST(Qgc, RefiningTheQuadratureChangesLessThanTheStatedError) {
