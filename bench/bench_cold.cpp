@@ -77,6 +77,7 @@ void FfdBsplineBind(benchmark::State& s) { Bind(s, "ffd-bspline"); }
 void QmvcBind(benchmark::State& s) { Bind(s, "qmvc"); }
 void WachspressBind(benchmark::State& s) { Bind(s, "wachspress"); }
 void BiharmonicBind(benchmark::State& s) { Bind(s, "biharmonic"); }
+void QgcBind(benchmark::State& s) { Bind(s, "qgc"); }
 BENCHMARK(MvcBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(GreenBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(HarmonicBind32)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
@@ -85,6 +86,7 @@ BENCHMARK(FfdBsplineBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTim
 BENCHMARK(QmvcBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(WachspressBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BiharmonicBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(QgcBind)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace
 
