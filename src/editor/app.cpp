@@ -221,7 +221,7 @@ void App::install_loaded(LoadedScene& loaded) {
     // a new mesh: controls, history and binding of the old one go
     scene_ = Scene{};
     remove_parent_cage();
-    lv_.kept_locals.clear();  // a session's local cages belong to its mesh
+    locals_apply_session(Session{});  // local cages belong to their mesh
     lv_.kept_falloff = 0.0;
     undo_.clear();
     redo_.clear();
@@ -435,11 +435,15 @@ void App::poll_tasks() {
 
 void App::update_deformation() {
   levels_frame();
+  locals_frame();
   if (!deform_dirty_ || !scene_.mesh) return;
   deform_dirty_ = false;
   const auto t0 = glfwGetTime();
   try {
-    if (binding_usable()) {
+    MatrixX3d P;
+    if (stack_usable() && deform_mesh(P)) {
+      scene_.deformed = P.cast<float>();
+    } else if (binding_usable()) {
       deform_bound(bound_control(), scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
@@ -477,7 +481,7 @@ void App::update_normals() {
 void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
-  if (!(binding_usable() && deform_bound(bound_control(), P))) P = scene_.deformed.cast<double>();
+  if (!deform_mesh(P)) P = scene_.deformed.cast<double>();
   std::vector<VfStroke> strokes = scene_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
@@ -584,6 +588,7 @@ void App::upload() {
     control_colors_dirty_ = false;
   }
   levels_upload();
+  locals_upload();
 }
 
 }  // namespace cd::editor

@@ -25,12 +25,14 @@
 #include "core/session.hpp"
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
+#include "editor/control_state.hpp"
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
 #include "editor/mesh_normals.hpp"
 #include "editor/modal_transform.hpp"
 #include "editor/levels.hpp"
+#include "editor/local_cages.hpp"
 #include "editor/renderer.hpp"
 #include "editor/task.hpp"
 
@@ -46,23 +48,9 @@ struct ModeInfo {
 const std::vector<ModeInfo>& modes();
 const ModeInfo& mode_info(Mode m);
 
-// A cage or a lattice: its rest shape (shared with bind jobs), the posed
-// points the user edits, the edges drawn, the selection.
-struct ControlState {
-  std::shared_ptr<const Control> rest;
-  MatrixX3d posed;
-  std::vector<std::pair<int, int>> edges;
-  std::vector<char> selected;
-  std::uint64_t version = 0;  // bumps whenever rest is replaced
-  std::string source;         // file it came from, or how it was made
-
-  bool valid() const { return rest != nullptr; }
-  int size() const { return static_cast<int>(posed.rows()); }
-  int num_selected() const;
-};
-
-// Mesh: vector-field strokes; Keys: the timeline; Parent: the coarse cage; Rest: the fine cage's rest shape
-enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3, Parent = 4, Rest = 5 };
+// Mesh: vector-field strokes; Keys: the timeline; Parent: the coarse cage; Rest: the fine cage's rest shape;
+// Local: a local cage (Edit::version names it)
+enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3, Parent = 4, Rest = 5, Local = 6 };
 
 struct Edit {
   Which which;
@@ -311,6 +299,7 @@ class App {
   const ControlState& active() const;
   // the control edited (or, in vector-field mode, the one under the strokes)
   Which active_which() const {
+    if (local_editing()) return Which::Local;
     if (parent_editing()) return Which::Parent;
     return bound_which();
   }
@@ -517,7 +506,8 @@ class App {
   ControlState parent_;  // the coarse cage; invalid: one level
   LevelsUi lv_;
   bool parent_editing() const {
-    return lv_.parent_active && parent_.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+    return !local_editing() && lv_.parent_active && parent_.valid() && ui_.mode != Mode::Ffd &&
+           ui_.mode != Mode::VectorField;
   }
   void levels_frame();           // binds the coarse cage, moves the fine cage after coarse edits
   void levels_draw_panel();      // the level selector
@@ -535,6 +525,30 @@ class App {
   bool rest_undo(Edit& e, bool redo);  // true when e was a rest edit (restored)
   void apply_pose_as_rest_action();
   void set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding);
+
+  // ---- local cages (local_cages.cpp, local_cages_ui.cpp)
+  LocalsUi lc_;
+  bool local_editing() const {
+    return lc_.active >= 0 && lc_.active < static_cast<int>(lc_.cages.size()) && scene_.cage.valid() &&
+           ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+  }
+  std::string stack_key() const;    // what the stack's binding depends on; empty: no local cage in use
+  bool stack_usable() const;        // the stack's binding fits the scene now
+  CageStack current_stack() const;  // the coarse cage; the fine cage and the local cages, posed as now
+  // The mesh through the stack, else through the binding in use (#V by 3);
+  // false when neither fits.
+  bool deform_mesh(MatrixX3d& P) const;
+  void locals_frame();       // binds the stack on a worker, moves local cages after coarse edits
+  void locals_draw_panel();  // the cage selector, falloff, add and remove
+  void locals_upload();      // the local cages not edited, in their colour
+  void locals_state(nlohmann::json& j) const;
+  void locals_to_session(Session& s) const;
+  void locals_apply_session(const Session& s);
+  void add_local_cage(const std::string& path);
+  void remove_local_cage(int i);
+  void set_local_active(int i);                   // -1: the fine or coarse cage
+  ControlState* edit_target(const Edit& e);       // the control an edit belongs to; null when stale
+  void shift_local_history(const LocalCage& c, const MatrixX3d& delta);
 };
 
 }  // namespace cd::editor

@@ -27,8 +27,14 @@ namespace fs = std::filesystem;
 
 // In vector-field mode, the control under the strokes (the lattice when they
 // sit on an FFD pose), so the base the strokes start from is that pose.
-ControlState& App::active() { return parent_editing() ? parent_ : bound_control(); }
-const ControlState& App::active() const { return parent_editing() ? parent_ : bound_control(); }
+ControlState& App::active() {
+  if (local_editing()) return lc_.cages[lc_.active].state;
+  return parent_editing() ? parent_ : bound_control();
+}
+const ControlState& App::active() const {
+  if (local_editing()) return lc_.cages[lc_.active].state;
+  return parent_editing() ? parent_ : bound_control();
+}
 
 bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
 
@@ -144,9 +150,9 @@ void App::undo() {
       redo_.push_back(std::move(e));
       return;
     }
-    auto& c = control(e.which);
-    if (e.version != c.version || c.posed.rows() != e.before.rows()) continue;  // stale
-    c.posed = e.before;
+    ControlState* c = edit_target(e);
+    if (!c || c->posed.rows() != e.before.rows()) continue;  // stale
+    c->posed = e.before;
     redo_.push_back(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
@@ -178,9 +184,9 @@ void App::redo() {
       undo_.push_back(std::move(e));
       return;
     }
-    auto& c = control(e.which);
-    if (e.version != c.version || c.posed.rows() != e.after.rows()) continue;
-    c.posed = e.after;
+    ControlState* c = edit_target(e);
+    if (!c || c->posed.rows() != e.after.rows()) continue;  // stale
+    c->posed = e.after;
     undo_.push_back(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
@@ -220,7 +226,7 @@ void App::export_obj(const std::string& path) {
   // plus the displacement), then the strokes
   MatrixX3d P;
   bool layered = false;
-  if (binding_usable() && deform_bound(bound_control(), P)) {
+  if (ui_.mode != Mode::VectorField && deform_mesh(P)) {
     layered = !scene_.vf_strokes.empty();
     if (layered) apply_strokes(P, scene_.vf_strokes);
   } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
@@ -257,6 +263,9 @@ void App::open_browser(FilePurpose p) {
     case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
     case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;
     case FilePurpose::OpenParentCage: browser_.show("Open the coarse cage", p, false, folder, "", meshes); break;
+    case FilePurpose::OpenLocalCage:
+      browser_.show("Open a local cage (a closed cage around part of the mesh)", p, false, folder, "", meshes);
+      break;
     case FilePurpose::OpenPose:
       browser_.show("Open a pose: the cage or lattice in use, moved (OBJ)", p, false, folder, "", meshes);
       break;
@@ -285,6 +294,7 @@ void App::on_browser_chosen(FilePurpose p, const std::string& path) {
       case FilePurpose::OpenMesh: open_files(path, ""); break;
       case FilePurpose::OpenCage: open_cage(path); break;
       case FilePurpose::OpenParentCage: set_parent_cage(std::make_shared<Control>(load_cage(path)), path); break;
+      case FilePurpose::OpenLocalCage: add_local_cage(path); break;
       case FilePurpose::OpenPose: open_pose(path); break;
       case FilePurpose::ExportObj: export_obj(path); break;
       case FilePurpose::ExportWeights: export_weights(path); break;

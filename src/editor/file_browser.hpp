@@ -11,7 +11,7 @@
 namespace cd::editor {
 
 enum class FilePurpose { OpenMesh, OpenCage, ExportObj, ExportWeights, Screenshot, OpenSession, SaveSession,
-                         ExportSequence, ExportPosedControl, OpenPose, OpenParentCage };
+                         ExportSequence, ExportPosedControl, OpenPose, OpenParentCage, OpenLocalCage };
 
 class FileBrowser {
  public:

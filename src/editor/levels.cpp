@@ -166,6 +166,7 @@ bool App::levels_shortcut(const KeyEvent& k) {
   if (k.mods != 0 || (k.key != GLFW_KEY_PAGE_UP && k.key != GLFW_KEY_PAGE_DOWN)) return false;
   if (!parent_.valid() || ui_.drag != UiState::Drag::None) return false;
   const bool coarse = k.key == GLFW_KEY_PAGE_UP;
+  set_local_active(-1);
   if (coarse != lv_.parent_active) {
     lv_.parent_active = coarse;
     control_topology_dirty_ = mesh_colors_dirty_ = true;
@@ -182,19 +183,26 @@ void App::levels_draw_panel() {
     if (ImGui::Button("Add coarse cage...")) open_browser(FilePurpose::OpenParentCage);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("A coarser cage that moves this cage's vertices; edit either level, in any order.");
+    locals_draw_panel();
     ImGui::Spacing();
     rest_draw_panel();
     return;
   }
-  const bool was = lv_.parent_active;
-  if (ImGui::RadioButton("Coarse", lv_.parent_active)) lv_.parent_active = true;
+  const bool was = parent_editing();
+  if (ImGui::RadioButton("Coarse", parent_editing())) {
+    set_local_active(-1);
+    lv_.parent_active = true;
+  }
   ImGui::SameLine();
   ImGui::TextDisabled("PgUp");
   ImGui::SameLine();
-  if (ImGui::RadioButton("Fine", !lv_.parent_active)) lv_.parent_active = false;
+  if (ImGui::RadioButton("Fine", !parent_editing() && !local_editing())) {
+    set_local_active(-1);
+    lv_.parent_active = false;
+  }
   ImGui::SameLine();
   ImGui::TextDisabled("PgDn");
-  if (was != lv_.parent_active) {
+  if (was != parent_editing()) {
     control_topology_dirty_ = mesh_colors_dirty_ = true;
     lv_.ghost_dirty = true;
     state_dirty_ = true;
@@ -202,26 +210,36 @@ void App::levels_draw_panel() {
   ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(parent_.source).filename().string().c_str(), parent_.size(),
                       lv_.binder.running() ? ", binding..." : "");
   if (ImGui::Button("Remove coarse cage")) remove_parent_cage();
+  locals_draw_panel();
   ImGui::Spacing();
   rest_draw_panel();
 }
 
 void App::levels_upload() {
   if (!renderer_) return;
-  const bool show = parent_.valid() && scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
-  const ControlState* ghost = !show ? nullptr : parent_editing() ? &scene_.cage : &parent_;
-  static const MatrixX3d none;
-  const MatrixX3d& pts = ghost ? ghost->posed : none;
+  // the levels not edited: with a local cage edited, the fine cage and the coarse one
+  std::vector<const ControlState*> ghosts;
+  if (scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField) {
+    if (local_editing()) ghosts.push_back(&scene_.cage);
+    if (parent_.valid()) ghosts.push_back(parent_editing() ? &scene_.cage : &parent_);
+    if (local_editing() && parent_.valid()) ghosts.back() = &parent_;
+  }
+  Eigen::Index rows = 0;
+  for (const ControlState* g : ghosts) rows += g->posed.rows();
+  MatrixX3d pts(rows, 3);
+  rows = 0;
+  for (const ControlState* g : ghosts) {
+    pts.middleRows(rows, g->posed.rows()) = g->posed;
+    rows += g->posed.rows();
+  }
   if (!lv_.ghost_dirty && lv_.ghost_seen.rows() == pts.rows() && lv_.ghost_seen == pts) return;
   lv_.ghost_dirty = false;
   lv_.ghost_seen = pts;
   std::vector<float> xyz;
-  if (ghost) {
-    xyz.reserve(ghost->edges.size() * 6);
-    for (const auto& [a, b] : ghost->edges)
+  for (const ControlState* g : ghosts)
+    for (const auto& [a, b] : g->edges)
       for (int v : {a, b})
-        for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(pts(v, k)));
-  }
+        for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(g->posed(v, k)));
   renderer_->set_ghost_lines(xyz);
   ++upload_count_;
 }
@@ -245,7 +263,7 @@ void App::levels_state(nlohmann::json& j) const {
 void App::levels_to_session(Session& s) const {
   if (lv_.rest_edited && s.control_kind == "cage" && scene_.cage.valid()) s.rest_edited = true;
   if (s.control_kind == "cage") {
-    s.local_cages = lv_.kept_locals;
+    locals_to_session(s);
     s.control_falloff = lv_.kept_falloff;
     s.levels = lv_.kept_levels;
   }
@@ -266,10 +284,6 @@ void App::levels_to_session(Session& s) const {
 void App::levels_apply_session(const Session& s) {
   remove_parent_cage();
   lv_.rest_edited = false;
-  if (!s.local_cages.empty() || s.control_falloff > 0)
-    notify("This session's local cages are kept and replayed by `cagedeform session`; the editor does not show them "
-           "yet.",
-           true);
   if (s.rest_edited && scene_.cage.valid() && s.control_kind == "cage" && s.rest_points.rows() == scene_.cage.size())
     set_fine_rest(s.rest_points, nullptr);  // the session's edited rest shape, rebound
   if (!s.levels.empty()) {
@@ -291,8 +305,8 @@ void App::levels_apply_session(const Session& s) {
     lv_.kept_siblings.assign(s.levels.back().begin() + 1, s.levels.back().end());
   }
   // set after set_parent_cage, which starts from an empty hierarchy
-  lv_.kept_locals = s.local_cages;
   lv_.kept_falloff = s.control_falloff;
+  locals_apply_session(s);
 }
 
 }  // namespace cd::editor

@@ -55,12 +55,11 @@ struct LevelsUi {
   std::map<std::uint64_t, RestExtra> rest_extras;  // by the rest edit's Edit::version
   std::uint64_t rest_serial = 0;
   bool rest_edited = false;  // the fine cage's rest differs from its file (sessions say so)
-  // What an opened session had that the editor does not show (local cages,
-  // coarser levels above the first): written back unchanged on save.
-  std::vector<SessionCage> kept_locals;
+  // What an opened session had that the editor does not show (coarser levels
+  // above the first): written back unchanged on save.
   std::vector<std::vector<SessionCage>> kept_levels;  // coarsest first, above the shown coarse cage
   std::vector<SessionCage> kept_siblings;  // the shown coarse level's other cages
-  double kept_falloff = 0.0;
+  double kept_falloff = 0.0;  // the fine cage's falloff (0: global), as the session had it
 };
 
 }  // namespace cd::editor

@@ -76,14 +76,14 @@ void attrib(GLuint vao, GLuint buffer, GLuint location, int components) {
 Renderer::~Renderer() {
   if (!ready_) return;
   GLuint buffers[] = {mesh_pos_, mesh_nrm_, mesh_col_, mesh_ibo_, ctl_pos_, ctl_col_,
-                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_, gh_pos_, so_pos_, so_col_};
+                      ctl_edge_ibo_, ctl_face_ibo_, ov_pos_, ov_col_, gh_pos_, so_pos_, so_col_, lc_pos_, mk_pos_};
   glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
   if (color_) glDeleteRenderbuffers(1, &color_);
   if (depth_) glDeleteRenderbuffers(1, &depth_);
   if (resolve_color_) glDeleteRenderbuffers(1, &resolve_color_);
-  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_, gh_vao_, so_vao_};
+  GLuint vaos[] = {empty_vao_, mesh_vao_, ctl_vao_edges_, ctl_vao_points_, ov_vao_, gh_vao_, so_vao_, lc_vao_, mk_vao_};
   glDeleteVertexArrays(static_cast<GLsizei>(std::size(vaos)), vaos);
   glDeleteProgram(mesh_prog_.id);
   glDeleteProgram(flat_prog_.id);
@@ -109,9 +109,11 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   glGenVertexArrays(1, &ctl_vao_points_);
   glGenVertexArrays(1, &ov_vao_);
   glGenVertexArrays(1, &gh_vao_);
+  glGenVertexArrays(1, &lc_vao_);
+  glGenVertexArrays(1, &mk_vao_);
   glGenVertexArrays(1, &so_vao_);
   GLuint* buffers[] = {&mesh_pos_, &mesh_nrm_, &mesh_col_, &mesh_ibo_, &ctl_pos_, &ctl_col_,
-                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_, &gh_pos_, &so_pos_, &so_col_};
+                       &ctl_edge_ibo_, &ctl_face_ibo_, &ov_pos_, &ov_col_, &gh_pos_, &so_pos_, &so_col_, &lc_pos_, &mk_pos_};
   for (GLuint* b : buffers) glGenBuffers(1, b);
   attrib(mesh_vao_, mesh_pos_, 0, 3);
   attrib(mesh_vao_, mesh_nrm_, 1, 3);
@@ -124,6 +126,8 @@ bool Renderer::init(const std::string& dir, std::string& error) {
   attrib(ov_vao_, ov_pos_, 0, 3);
   attrib(ov_vao_, ov_col_, 1, 4);
   attrib(gh_vao_, gh_pos_, 0, 3);
+  attrib(lc_vao_, lc_pos_, 0, 3);
+  attrib(mk_vao_, mk_pos_, 0, 3);
   attrib(so_vao_, so_pos_, 0, 3);
   attrib(so_vao_, so_col_, 1, 4);
   glBindVertexArray(0);
@@ -210,6 +214,18 @@ void Renderer::set_ghost_lines(const std::vector<float>& xyz) {
   glBindBuffer(GL_ARRAY_BUFFER, gh_pos_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
   gh_count_ = static_cast<GLsizei>(xyz.size() / 3);
+}
+
+void Renderer::set_local_lines(const std::vector<float>& xyz) {
+  glBindBuffer(GL_ARRAY_BUFFER, lc_pos_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
+  lc_count_ = static_cast<GLsizei>(xyz.size() / 3);
+}
+
+void Renderer::set_marker_points(const std::vector<float>& xyz) {
+  glBindBuffer(GL_ARRAY_BUFFER, mk_pos_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
+  mk_count_ = static_cast<GLsizei>(xyz.size() / 3);
 }
 
 void Renderer::set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba) {
@@ -387,6 +403,44 @@ void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int 
     glBindVertexArray(gh_vao_);
     glDrawArrays(GL_LINES, 0, gh_count_);
     glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  if (s.show_control && lc_count_ > 0) {  // local cages: magenta, hidden parts faint
+    glUseProgram(flat_prog_.id);
+    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
+    glUniform1i(flat_prog_.loc("u_round_points"), 0);
+    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
+    glUniform4fv(flat_prog_.loc("u_color"), 1, glm::value_ptr(kLocalCageColor));
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(lc_vao_);
+    glDepthFunc(GL_GREATER);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), 0.35f);
+    glDrawArrays(GL_LINES, 0, lc_count_);
+    glDepthFunc(GL_LEQUAL);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
+    glDrawArrays(GL_LINES, 0, lc_count_);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  if (mk_count_ > 0) {  // marked mesh vertices: opaque orange points, drawn over the surface
+    glUseProgram(flat_prog_.id);
+    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
+    glUniform1i(flat_prog_.loc("u_round_points"), 1);
+    glUniform1f(flat_prog_.loc("u_point_size"), s.point_size * 0.8f);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
+    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
+    glUniform4fv(flat_prog_.loc("u_color"), 1, glm::value_ptr(kMarkerColor));
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glBindVertexArray(mk_vao_);
+    glDrawArrays(GL_POINTS, 0, mk_count_);
     glDisable(GL_BLEND);
   }
 

@@ -13,6 +13,10 @@
 
 namespace cd::editor {
 
+// The colours of the local cages' lines and of the marked mesh vertices (RGBA).
+inline const glm::vec4 kLocalCageColor{1.0f, 0.25f, 0.85f, 1.0f};
+inline const glm::vec4 kMarkerColor{1.0f, 0.45f, 0.0f, 1.0f};
+
 struct DrawSettings {
   bool show_mesh = true;
   bool flat = false;
@@ -47,6 +51,11 @@ class Renderer {
 
   // Faded lines (the inactive cage level): pairs of world positions.
   void set_ghost_lines(const std::vector<float>& xyz);
+
+  // Lines of the local cages not being edited, in kLocalCageColor: pairs of world positions.
+  void set_local_lines(const std::vector<float>& xyz);
+  // Mesh vertices marked in kMarkerColor (those outside the rest cage): world positions.
+  void set_marker_points(const std::vector<float>& xyz);
 
   // Extra translucent triangles (vector-field tool spheres), world positions.
   void set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba);
@@ -87,6 +96,9 @@ class Renderer {
   // faded lines
   GLuint gh_vao_ = 0, gh_pos_ = 0;
   GLsizei gh_count_ = 0;
+  // local cages' lines, marked points
+  GLuint lc_vao_ = 0, lc_pos_ = 0, mk_vao_ = 0, mk_pos_ = 0;
+  GLsizei lc_count_ = 0, mk_count_ = 0;
   // overlay
   GLuint ov_vao_ = 0, ov_pos_ = 0, ov_col_ = 0;
   GLsizei ov_count_ = 0;

@@ -67,7 +67,7 @@ void App::rest_mode_frame() {
     state_dirty_ = true;
   }
   if (!lv_.rest_mode || !c.valid() || !scene_.mesh || ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField ||
-      parent_editing()) {
+      parent_editing() || local_editing()) {
     lv_.rest_seen = c.posed;
     return;
   }

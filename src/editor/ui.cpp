@@ -52,6 +52,9 @@ void App::draw_menu() {
       open_browser(FilePurpose::OpenCage);
     if (ImGui::MenuItem("Open pose (the cage or lattice, moved)...", nullptr, false, has_editable_control()))
       open_browser(FilePurpose::OpenPose);
+    if (ImGui::MenuItem("Add local cage...", nullptr, false,
+                        scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField))
+      open_browser(FilePurpose::OpenLocalCage);
     if (ImGui::BeginMenu("Open recent", !config_.recent_files.empty())) {
       for (const auto& r : config_.recent_files) {
         if (ImGui::MenuItem(fs::path(r).filename().string().c_str())) open_any(r);

@@ -8,7 +8,8 @@ if(NOT XVFB_RUN OR NOT XDOTOOL)
   return()
 endif()
 
-add_executable(editor_tests editor_tests.cpp project_tests.cpp fixes_tests.cpp quad_tests.cpp levels_tests.cpp)
+add_executable(editor_tests editor_tests.cpp project_tests.cpp fixes_tests.cpp quad_tests.cpp levels_tests.cpp
+  locals_tests.cpp)
 target_include_directories(editor_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json PkgConfig::STB)
@@ -53,3 +54,9 @@ add_test(NAME editor.levels.EditRestShapeRebindsLiveAndUndoes
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Levels.EditRestShapeRebindsLiveAndUndoes)
 set_tests_properties(editor.levels.EditRestShapeRebindsLiveAndUndoes PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+foreach(name DrawnDraggedUndoneSavedReplayed AddedFromPanelDraggedReplayed UnderCoarseCageReplayed)
+  add_test(NAME editor.locals.${name}
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+            $<TARGET_FILE:editor_tests> --gtest_filter=Locals.${name})
+  set_tests_properties(editor.locals.${name} PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+endforeach()

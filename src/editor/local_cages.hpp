@@ -1,0 +1,45 @@
+#pragma once
+// Local cages in the editor (core/cage_stack.hpp, multi-cage): cages beside
+// the fine cage at its level, each blended in by its falloff. With local
+// cages the mesh is deformed through cd::bind_stack / cd::stack_deform (the
+// coarse cage, if any, above the level of the fine cage and the local
+// cages), exactly as `cagedeform session` replays a saved session. The level
+// selector picks the cage the gizmo edits; the others are drawn in their
+// own colour.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cage_stack.hpp"
+#include "core/session.hpp"
+#include "editor/control_state.hpp"
+#include "editor/task.hpp"
+
+namespace cd::editor {
+
+struct LocalCage {
+  // rest, the points as drawn (rest + the coarse level's displacement of the
+  // rest points + the cage's own edit), edges, selection; version names the
+  // cage in the history (Which::Local edits)
+  ControlState state;
+  SessionCage meta;   // path, kind, method, bind options, falloff, rest_edited: as saved
+  MatrixX3d applied;  // #C by 3: the coarse level's displacement now in state.posed
+};
+
+struct LocalsUi {
+  std::vector<LocalCage> cages;
+  int active = -1;  // the local cage the gizmo edits; -1: none (the fine or the coarse cage)
+  std::uint64_t serial = 0;  // versions of local cages, never reused
+  // the stack's binding and what it was computed for (App::stack_key)
+  Task<StackBinding> binder;
+  std::shared_ptr<const StackBinding> binding;
+  std::string bound_key, bind_key;
+  MatrixX3d parent_seen;  // the coarse pose the local cages last followed
+  bool lines_dirty = true;
+  std::vector<float> lines_seen;  // the lines last uploaded
+  float row_centres[8][2] = {};
+  float add_button[2] = {0, 0};  // centre of "Add local cage..." (window pixels; tests)  // centres of the selector's rows (window pixels; tests): fine, then local cages
+};
+
+}  // namespace cd::editor
