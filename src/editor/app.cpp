@@ -436,6 +436,7 @@ void App::poll_tasks() {
 void App::update_deformation() {
   levels_frame();
   locals_frame();
+  outside_frame();
   if (!deform_dirty_ || !scene_.mesh) return;
   deform_dirty_ = false;
   const auto t0 = glfwGetTime();
@@ -521,6 +522,7 @@ void App::upload() {
     renderer_->set_mesh_positions(scene_.deformed, scene_.normals);
     ++upload_count_;
     mesh_positions_dirty_ = false;
+    ov_.points_dirty = true;
   }
   if (mesh_colors_dirty_ && ui_.weight_view && scene_.mesh) {
     mesh_colors_dirty_ = false;
@@ -589,6 +591,7 @@ void App::upload() {
   }
   levels_upload();
   locals_upload();
+  outside_upload();
 }
 
 }  // namespace cd::editor

@@ -33,6 +33,7 @@
 #include "editor/modal_transform.hpp"
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
+#include "editor/outside_view.hpp"
 #include "editor/renderer.hpp"
 #include "editor/task.hpp"
 
@@ -525,6 +526,12 @@ class App {
   bool rest_undo(Edit& e, bool redo);  // true when e was a rest edit (restored)
   void apply_pose_as_rest_action();
   void set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding);
+
+  // ---- mesh vertices outside the rest control (outside_view.cpp)
+  OutsideUi ov_;
+  void outside_frame();       // finds them on a worker for each mesh and rest control
+  void outside_upload();      // their deformed positions, as orange points
+  int outside_count() const;  // -1: not known yet
 
   // ---- local cages (local_cages.cpp, local_cages_ui.cpp)
   LocalsUi lc_;

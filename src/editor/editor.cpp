@@ -341,7 +341,8 @@ void App::frame() {
   // layout to settle, then save and quit
   if (frames_after_ready_ >= 0) {
     const bool ready = !loader_.running() && !binder_.running() && !pending_session_ && !pending_vf_entry_ &&
-                       !lv_.binder.running() && !lv_.checker.running() &&
+                       !lv_.binder.running() && !lv_.checker.running() && !lc_.binder.running() &&
+                       !ov_.task.running() &&
                        (scene_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
       if (!scene_.mesh) exit_code_ = 1;

@@ -117,6 +117,7 @@ void App::write_state_file() {
   workflow_state(j);
   levels_state(j);
   locals_state(j);
+  j["outside"] = {{"count", outside_count()}, {"shown", ov_.show}};
   const std::string text = j.dump();
   try {
     write_file_atomically(options_.state_path, [&](std::ostream& os) { os << text; });

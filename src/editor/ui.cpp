@@ -109,6 +109,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Weight view", "V", &ui_.weight_view)) mesh_colors_dirty_ = true;
     ImGui::MenuItem("Show mesh", nullptr, &ui_.show_mesh);
     ImGui::MenuItem("Show cage / lattice", nullptr, &ui_.show_control);
+    if (ImGui::MenuItem("Vertices outside the cage", nullptr, &ov_.show)) ov_.points_dirty = true;
     ImGui::MenuItem("Cage faces", nullptr, &ui_.show_control_faces);
     ImGui::MenuItem("Timeline", nullptr, &wf_.show_timeline);
     ImGui::EndMenu();
@@ -359,6 +360,15 @@ void App::draw_status_bar() {
     if (has_editable_control())
       ImGui::Text("|  %s: %d points", ui_.mode == Mode::Ffd ? "lattice" : "cage", active().size());
     ImGui::SameLine();
+    if (outside_count() > 0) {
+      ImGui::TextColored(ImVec4(kMarkerColor.r, kMarkerColor.g, kMarkerColor.b, 1.0f), "|  %d outside the cage",
+                         outside_count());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Mesh vertices outside the rest %s, drawn as orange points (View menu). What the method\n"
+                          "does with them is in the Bind section; fit the cage with Edit rest shape (Ctrl+R).",
+                          ui_.mode == Mode::Ffd ? "lattice" : "cage");
+      ImGui::SameLine();
+    }
     ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", scene_.last_bind_seconds, ui_.deform_ms,
                 ui_.normals_ms);
     if (ImGui::IsItemHovered())

@@ -9,7 +9,7 @@ if(NOT XVFB_RUN OR NOT XDOTOOL)
 endif()
 
 add_executable(editor_tests editor_tests.cpp project_tests.cpp fixes_tests.cpp quad_tests.cpp levels_tests.cpp
-  locals_tests.cpp)
+  locals_tests.cpp outside_tests.cpp)
 target_include_directories(editor_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json PkgConfig::STB)
@@ -60,3 +60,7 @@ foreach(name DrawnDraggedUndoneSavedReplayed AddedFromPanelDraggedReplayed Under
             $<TARGET_FILE:editor_tests> --gtest_filter=Locals.${name})
   set_tests_properties(editor.locals.${name} PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 endforeach()
+add_test(NAME editor.outside.VerticesThroughTheCageDrawnAndCounted
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+          $<TARGET_FILE:editor_tests> --gtest_filter=Outside.VerticesThroughTheCageDrawnAndCounted)
+set_tests_properties(editor.outside.VerticesThroughTheCageDrawnAndCounted PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
