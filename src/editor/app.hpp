@@ -151,6 +151,11 @@ struct UiState {
   bool mirror = false;
   int mirror_axis = 0;
   float grid_field[2] = {0, 0};  // centre of the harmonic grid slider (window pixels; tests)
+  // the gizmo's axes and pivot (gizmo_options.cpp)
+  bool local_axes = false;  // the selection's normal frame instead of the world's
+  int pivot = 0;            // 0 median point, 1 bounding-box centre, 2 the 3D cursor
+  glm::dvec3 cursor{0.0};   // the 3D cursor (Shift+right click on the mesh)
+  bool cursor_set = false;
   float rotate_deg[3] = {0, 0, 0};
   float scale[3] = {1, 1, 1};
 
@@ -317,7 +322,14 @@ class App {
     return w == Which::Parent ? parent_ : w == Which::Cage ? scene_.cage : scene_.lattice;
   }
   bool has_editable_control() const;
-  glm::dvec3 selection_centre() const;
+  glm::dvec3 selection_centre() const;  // the selected points' mean
+  // the gizmo's orientation and pivot (gizmo_options.cpp)
+  glm::dmat3 gizmo_frame() const;  // world axes, or the selection's: z its mean area-weighted normal
+  glm::dvec3 pivot_point() const;  // what rotate and scale turn about
+  bool gizmo_shortcut(const KeyEvent& k);  // L: local/world axes; period: the next pivot
+  bool place_cursor(glm::dvec2 mouse);     // the 3D cursor where the mouse ray hits the mesh
+  void draw_gizmo_options();
+  void draw_cursor();
   void select_all(bool on);
   void selection_changed();
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);

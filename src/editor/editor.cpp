@@ -310,9 +310,10 @@ void App::frame() {
 
   // gizmo and box selection go under the panels
   if (has_editable_control() && active().num_selected() > 0 && ui_.drag != UiState::Drag::Box) {
-    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : selection_centre();
+    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point();
     gizmo_.draw(ImGui::GetBackgroundDrawList(), camera_, ui_.viewport, c, ui_.hovered);
   }
+  draw_cursor();
   if (ui_.mode == Mode::VectorField) vf_draw_handles();
   if (ui_.drag == UiState::Drag::Box) {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();

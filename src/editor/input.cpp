@@ -35,6 +35,7 @@ void App::handle_shortcuts() {
     if (!io.WantTextInput && modal_key(k)) continue;  // G/R/S running: axis locks, typed values
     if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
     if (levels_shortcut(k)) continue;    // Page Up / Page Down: the cage level
+    if (!io.WantTextInput && gizmo_shortcut(k)) continue;  // L, period: the gizmo's axes and pivot
     const bool ctrl = k.mods & GLFW_MOD_CONTROL, shift = k.mods & GLFW_MOD_SHIFT, alt = k.mods & GLFW_MOD_ALT;
     // Blender's numpad views (Ctrl: the opposite side), 5: orthographic on/off
     if (!io.WantTextInput && (k.key == GLFW_KEY_KP_1 || k.key == GLFW_KEY_KP_3 || k.key == GLFW_KEY_KP_7)) {
@@ -108,6 +109,7 @@ void App::handle_viewport_input() {
   const bool editable = has_editable_control();
   auto& c = active();
   const bool gizmo_on = editable && c.num_selected() > 0;
+  if (ui_.drag != UiState::Drag::Gizmo) gizmo_.frame = gizmo_frame();
   if (modal_.active()) {
     modal_update();
     return;
@@ -185,7 +187,7 @@ void App::handle_viewport_input() {
     ui_.hovered = GizmoPart::None;
     return;
   }
-  ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, selection_centre(), m) : GizmoPart::None;
+  ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, pivot_point(), m) : GizmoPart::None;
   if (io.MouseWheel != 0) {
     camera_.dolly(io.MouseWheel);
     state_dirty_ = true;
@@ -199,7 +201,7 @@ void App::handle_viewport_input() {
       start(UiState::Drag::Orbit);
     } else if (ui_.hovered != GizmoPart::None) {
       start(UiState::Drag::Gizmo);
-      ui_.gizmo_centre = selection_centre();
+      ui_.gizmo_centre = pivot_point();
       ui_.drag_before = c.posed;
       gizmo_.begin_drag(ui_.hovered, camera_, vp, ui_.gizmo_centre, m);
     } else {
@@ -211,6 +213,8 @@ void App::handle_viewport_input() {
                     : io.KeyShift ? UiState::Drag::Pan : io.KeyCtrl ? UiState::Drag::Dolly : UiState::Drag::Orbit);
   } else if (ImGui::IsMouseClicked(1) && io.KeyAlt) {
     start(UiState::Drag::Dolly);
+  } else if (ImGui::IsMouseClicked(1) && io.KeyShift) {
+    place_cursor(m);
   }
 }
 

@@ -18,7 +18,7 @@ bool App::modal_begin(int glfw_key) {
                                     : ModalTransform::Kind::Scale;
   const ImVec2 p = ImGui::GetIO().MousePos;
   m.start_mouse = glm::dvec2(p.x, p.y);
-  m.centre = selection_centre();
+  m.centre = pivot_point();
   m.before = active().posed;
   modal_ = std::move(m);
   state_dirty_ = true;

@@ -77,6 +77,8 @@ void App::write_state_file() {
   j["fields"] = {{"rotate", {ui_.rotate_deg[0], ui_.rotate_deg[1], ui_.rotate_deg[2]}},
                  {"scale", {ui_.scale[0], ui_.scale[1], ui_.scale[2]}}};
   j["browser_open"] = browser_.visible();
+  j["gizmo_options"] = {{"local", ui_.local_axes}, {"pivot", ui_.pivot}, {"cursor_set", ui_.cursor_set},
+                        {"cursor", {ui_.cursor.x, ui_.cursor.y, ui_.cursor.z}}};
   if (has_editable_control()) {
     const auto& c = active();
     std::vector<double> pts(c.posed.data(), c.posed.data() + c.posed.size());
@@ -92,14 +94,22 @@ void App::write_state_file() {
       if (c.selected[i]) sel.push_back(i);
     j["control"] = {{"points", pts}, {"rest", rest}, {"screen", scr}, {"selected", sel}};
     if (!sel.empty()) {
-      const glm::dvec3 cc = selection_centre();
+      const glm::dvec3 cc = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point();
       glm::dvec3 s(0.0);
       camera_.project(cc, vp, s);
       nlohmann::json g;
       g["centre"] = {s.x, s.y};
+      g["pivot"] = {cc.x, cc.y, cc.z};
       for (int a = 0; a < 3; ++a) {
         const glm::dvec2 t = gizmo_.axis_tip(camera_, vp, cc, a);
         g["tips"].push_back({t.x, t.y});
+        const glm::dvec3 ax = gizmo_.frame[a];
+        g["axes"].push_back({ax.x, ax.y, ax.z});
+        glm::dvec2 q[4];
+        if (gizmo_.mode == GizmoMode::Translate && gizmo_.plane_quad(camera_, vp, cc, a, q))
+          g["planes"].push_back({{q[0].x, q[0].y}, {q[1].x, q[1].y}, {q[2].x, q[2].y}, {q[3].x, q[3].y}});
+        else
+          g["planes"].push_back(nullptr);
       }
       j["gizmo"] = g;
     }

@@ -269,6 +269,7 @@ void App::draw_side_panel() {
     if (ImGui::RadioButton("Rotate (E)", gizmo_.mode == GizmoMode::Rotate)) gizmo_.mode = GizmoMode::Rotate;
     ImGui::SameLine();
     if (ImGui::RadioButton("Scale (T)", gizmo_.mode == GizmoMode::Scale)) gizmo_.mode = GizmoMode::Scale;
+    draw_gizmo_options();
     if (c.num_selected() > 0) {
       static_assert(sizeof(float) == 4);
       const glm::dvec3 centre = selection_centre();
@@ -295,7 +296,7 @@ void App::draw_side_panel() {
         GizmoTransform T;
         T.linear = glm::dmat3(R) * glm::dmat3(glm::dvec3(ui_.scale[0], 0, 0), glm::dvec3(0, ui_.scale[1], 0),
                                               glm::dvec3(0, 0, ui_.scale[2]));
-        apply_transform(before, T, centre);
+        apply_transform(before, T, pivot_point());
         push_edit(before, "Rotate/scale");
       }
     } else {
