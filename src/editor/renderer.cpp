@@ -287,6 +287,29 @@ void Renderer::present(int x, int y, int dw, int dh) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void Renderer::draw_lines(const glm::mat4& vp, GLuint vao, GLsizei count, const glm::vec4& color, float hidden_alpha) {
+  glUseProgram(flat_prog_.id);
+  glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
+  glUniform1i(flat_prog_.loc("u_round_points"), 0);
+  glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
+  glUniform4fv(flat_prog_.loc("u_color"), 1, glm::value_ptr(color));
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  glBindVertexArray(vao);
+  if (hidden_alpha >= 0.0f) {
+    glDepthFunc(GL_GREATER);
+    glUniform1f(flat_prog_.loc("u_alpha_scale"), hidden_alpha);
+    glDrawArrays(GL_LINES, 0, count);
+    glDepthFunc(GL_LEQUAL);
+  }
+  glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
+  glDrawArrays(GL_LINES, 0, count);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
 void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int full_h, int w, int h,
                     const DrawSettings& s) {
   if (!ready_ || w <= 0 || h <= 0) return;
@@ -389,43 +412,8 @@ void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int 
     glDisable(GL_BLEND);
   }
 
-  if (s.show_control && gh_count_ > 0) {
-    glUseProgram(flat_prog_.id);
-    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
-    glUniform1i(flat_prog_.loc("u_round_points"), 0);
-    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
-    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
-    glUniform4f(flat_prog_.loc("u_color"), 0.80f, 0.80f, 0.86f, 0.28f);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    glBindVertexArray(gh_vao_);
-    glDrawArrays(GL_LINES, 0, gh_count_);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-  }
-
-  if (s.show_control && lc_count_ > 0) {  // local cages: magenta, hidden parts faint
-    glUseProgram(flat_prog_.id);
-    glUniformMatrix4fv(flat_prog_.loc("u_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform1i(flat_prog_.loc("u_use_vertex_color"), 0);
-    glUniform1i(flat_prog_.loc("u_round_points"), 0);
-    glUniform1f(flat_prog_.loc("u_depth_bias"), 0.0f);
-    glUniform4fv(flat_prog_.loc("u_color"), 1, glm::value_ptr(kLocalCageColor));
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    glBindVertexArray(lc_vao_);
-    glDepthFunc(GL_GREATER);
-    glUniform1f(flat_prog_.loc("u_alpha_scale"), 0.35f);
-    glDrawArrays(GL_LINES, 0, lc_count_);
-    glDepthFunc(GL_LEQUAL);
-    glUniform1f(flat_prog_.loc("u_alpha_scale"), 1.0f);
-    glDrawArrays(GL_LINES, 0, lc_count_);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-  }
+  if (s.show_control && gh_count_ > 0) draw_lines(vp, gh_vao_, gh_count_, glm::vec4(0.80f, 0.80f, 0.86f, 0.28f), -1.0f);
+  if (s.show_control && lc_count_ > 0) draw_lines(vp, lc_vao_, lc_count_, kLocalCageColor, 0.35f);
 
   if (mk_count_ > 0) {  // marked mesh vertices: opaque orange points, drawn over the surface
     glUseProgram(flat_prog_.id);

@@ -104,6 +104,8 @@ class Renderer {
   GLsizei ov_count_ = 0;
   GLuint so_vao_ = 0, so_pos_ = 0, so_col_ = 0;
   GLsizei so_count_ = 0;
+  // Lines of vao (count vertices) in color; hidden parts at hidden_alpha (< 0: drawn as the rest).
+  void draw_lines(const glm::mat4& vp, GLuint vao, GLsizei count, const glm::vec4& color, float hidden_alpha);
   // offscreen scene target
   void ensure_target(int w, int h);
   GLuint fbo_ = 0, color_ = 0, depth_ = 0;        // what is drawn into (MSAA on a GPU)

@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/io/mesh_io.hpp"
+
 namespace cd::editor_test {
 
 namespace fs = std::filesystem;
@@ -222,6 +224,22 @@ inline json select_and_drag_x(Editor& ed, const json& s0, int i, double px, int 
   const json s1 = click_control_point(ed, s0, i);
   drag_gizmo_arrow(ed, s1, 0, px);
   return ed.wait_for([&](const json& s) { return s.value("undo_steps", 0) == undo_after; }, 10s, "the edit");
+}
+
+// Ctrl+E, Return (the browser's proposed dir/default_mesh_deformed.obj): the
+// exported vertices, or none when the file did not appear.
+inline cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
+  const fs::path out = dir / "default_mesh_deformed.obj";
+  fs::remove(out);
+  xdo("key ctrl+e");
+  ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
+  std::this_thread::sleep_for(200ms);
+  xdo("key Return");
+  for (int k = 0; k < 100 && !fs::exists(out); ++k) std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(fs::exists(out));
+  if (!fs::exists(out)) return {};
+  std::this_thread::sleep_for(300ms);
+  return cd::read_mesh(out.string()).V;
 }
 
 }  // namespace cd::editor_test

@@ -100,25 +100,24 @@ double magenta_near(const std::string& png, const json& s, const cd::MatrixX3d& 
   return seen ? double(hits) / seen : 0.0;
 }
 
-cd::MatrixX3d export_and_read(Editor& ed, const fs::path& dir) {
-  const fs::path out = dir / "default_mesh_deformed.obj";
-  fs::remove(out);
-  xdo("key ctrl+e");
-  ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
-  std::this_thread::sleep_for(200ms);
-  xdo("key Return");
-  for (int k = 0; k < 100 && !fs::exists(out); ++k) std::this_thread::sleep_for(100ms);
-  EXPECT_TRUE(fs::exists(out));
-  if (!fs::exists(out)) return {};
-  std::this_thread::sleep_for(300ms);
-  return cd::read_mesh(out.string()).V;
-}
-
-cd::MatrixX3d replay(const fs::path& dir, const std::string& session) {
+// `cagedeform session dir/session` gives the exported vertices (to 1e-6 of
+// the diagonal diag), and they moved from the rest mesh V.
+void expect_replayed(const fs::path& dir, const std::string& session, const cd::MatrixX3d& exported,
+                     const cd::MatrixX3d& V, double diag) {
   const std::string cmd = std::string(CAGEDEFORM_BIN) + " session " + (dir / session).string() + " -o " +
                           (dir / "replay.obj").string();
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return cd::read_mesh((dir / "replay.obj").string()).V;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const cd::MatrixX3d replayed = cd::read_mesh((dir / "replay.obj").string()).V;
+  ASSERT_EQ(replayed.rows(), exported.rows());
+  EXPECT_LT((replayed - exported).cwiseAbs().maxCoeff(), 1e-6 * diag);
+  EXPECT_GT((replayed - V).cwiseAbs().maxCoeff(), 1e-3 * diag);
+}
+
+// Ctrl+S (to the session's file), then Ctrl+E: the exported vertices.
+cd::MatrixX3d save_and_export(Editor& ed, const fs::path& dir) {
+  xdo("key ctrl+s");
+  ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved");
+  return export_through_browser(ed, dir);
 }
 
 // Clicks the selector's row r (0: the fine cage, 1 + i: local cage i) and
@@ -192,9 +191,7 @@ TEST(Locals, DrawnDraggedUndoneSavedReplayed) {
     xdo("key ctrl+shift+z");
     ed.wait_for([&](const json& s) { return vec(s["locals"]["cages"][0]["points"]) == dragged; }, 10s, "the redo");
 
-    xdo("key ctrl+s");
-    ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved");
-    exported = export_and_read(ed, dir);
+    exported = save_and_export(ed, dir);
   }
   const cd::Session saved = cd::load_session((dir / "scene.json").string());
   ASSERT_EQ(saved.local_cages.size(), 1u);
@@ -203,10 +200,7 @@ TEST(Locals, DrawnDraggedUndoneSavedReplayed) {
   for (int r = 0; r < lp.rows(); ++r)
     for (int k = 0; k < 3; ++k) EXPECT_EQ(lp(r, k), dragged[3 * r + k]);
   EXPECT_DOUBLE_EQ(saved.local_cages[0].falloff, 0.15);
-  const cd::MatrixX3d replayed = replay(dir, "scene.json");
-  ASSERT_EQ(replayed.rows(), exported.rows());
-  EXPECT_LT((replayed - exported).cwiseAbs().maxCoeff(), 1e-6 * diag);
-  EXPECT_GT((replayed - sc.mesh.V).cwiseAbs().maxCoeff(), 1e-3 * diag);
+  expect_replayed(dir, "scene.json", exported, sc.mesh.V, diag);
   fs::remove_all(dir);
 }
 
@@ -239,17 +233,12 @@ TEST(Locals, AddedFromPanelDraggedReplayed) {
     ASSERT_GE(i, 0);
     select_and_drag_x(ed, s1, i, -60, 1);
     std::this_thread::sleep_for(400ms);
-    xdo("key ctrl+s");
-    ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved");
-    exported = export_and_read(ed, dir);
+    exported = save_and_export(ed, dir);
   }
   const cd::Session saved = cd::load_session((dir / "scene.json").string());
   ASSERT_EQ(saved.local_cages.size(), 1u);
   EXPECT_GT((saved.local_cages[0].posed_points - sc.local.points).cwiseAbs().maxCoeff(), 1e-4 * diag);
-  const cd::MatrixX3d replayed = replay(dir, "scene.json");
-  ASSERT_EQ(replayed.rows(), exported.rows());
-  EXPECT_LT((replayed - exported).cwiseAbs().maxCoeff(), 1e-6 * diag);
-  EXPECT_GT((replayed - sc.mesh.V).cwiseAbs().maxCoeff(), 1e-3 * diag);
+  expect_replayed(dir, "scene.json", exported, sc.mesh.V, diag);
   fs::remove_all(dir);
 }
 
@@ -284,9 +273,7 @@ TEST(Locals, UnderCoarseCageReplayed) {
     ASSERT_GE(b, 0);
     select_and_drag_x(ed, s2, b, 50, 2);
     std::this_thread::sleep_for(400ms);
-    xdo("key ctrl+s");
-    ed.wait_for([](const json& s) { return !s["session"]["dirty"].get<bool>(); }, 10s, "the session saved");
-    exported = export_and_read(ed, dir);
+    exported = save_and_export(ed, dir);
   }
   const cd::Session saved = cd::load_session((dir / "scene.json").string());
   ASSERT_EQ(saved.local_cages.size(), 1u);
@@ -296,9 +283,6 @@ TEST(Locals, UnderCoarseCageReplayed) {
   for (int r = 0; r < sc.local.points.rows(); ++r)
     moved += (saved.local_cages[0].posed_points.row(r) - sc.local.points.row(r)).norm() > 1e-9;
   EXPECT_EQ(moved, 1);
-  const cd::MatrixX3d replayed = replay(dir, "scene.json");
-  ASSERT_EQ(replayed.rows(), exported.rows());
-  EXPECT_LT((replayed - exported).cwiseAbs().maxCoeff(), 1e-6 * diag);
-  EXPECT_GT((replayed - sc.mesh.V).cwiseAbs().maxCoeff(), 1e-3 * diag);
+  expect_replayed(dir, "scene.json", exported, sc.mesh.V, diag);
   fs::remove_all(dir);
 }

@@ -44,21 +44,6 @@ double max_diff(const cd::MatrixX3d& a, const cd::MatrixX3d& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
-// Ctrl+E, Return (the browser's proposed dir/default_mesh_deformed.obj): the
-// exported vertices, or none when the file did not appear.
-cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
-  const fs::path out = dir / "default_mesh_deformed.obj";
-  fs::remove(out);
-  xdo("key ctrl+e");
-  ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
-  std::this_thread::sleep_for(200ms);
-  xdo("key Return");
-  for (int k = 0; k < 100 && !fs::exists(out); ++k) std::this_thread::sleep_for(100ms);
-  EXPECT_TRUE(fs::exists(out));
-  if (!fs::exists(out)) return {};
-  std::this_thread::sleep_for(300ms);
-  return cd::read_mesh(out.string()).V;
-}
 
 // Whether a window whose title matches the regex appears within 5 s (the
 // title reaches the X server a frame or two after the state file says so).
