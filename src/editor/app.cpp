@@ -442,7 +442,7 @@ void App::update_deformation() {
   const auto t0 = glfwGetTime();
   try {
     MatrixX3d P;
-    if (stack_usable() && deform_mesh(P)) {
+    if (ui_.mode != Mode::VectorField && stack_usable() && deform_mesh(P)) {
       scene_.deformed = P.cast<float>();
     } else if (binding_usable()) {
       deform_bound(bound_control(), scene_.deformed);

@@ -44,11 +44,12 @@ LocalCage make_local(std::shared_ptr<const Control> rest, SessionCage meta, std:
 }  // namespace
 
 std::string App::stack_key() const {
-  if (lc_.cages.empty() || !scene_.mesh || !scene_.cage.valid() || ui_.mode == Mode::Ffd ||
-      ui_.mode == Mode::VectorField)
+  // in vector-field mode: the cage mode under the strokes
+  const Mode m = ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode;
+  if (lc_.cages.empty() || !scene_.mesh || !scene_.cage.valid() || m == Mode::Ffd || m == Mode::VectorField)
     return "";
   std::ostringstream k;
-  k << static_cast<const void*>(scene_.mesh.get()) << ' ' << scene_.cage.version << ' ' << mode_info(ui_.mode).method
+  k << static_cast<const void*>(scene_.mesh.get()) << ' ' << scene_.cage.version << ' ' << mode_info(m).method
     << ' ' << ui_.grid << ' ' << ui_.basis << ' ' << lv_.kept_falloff;
   if (parent_.valid()) k << " p" << parent_.version << ' ' << lv_.parent_method;
   for (const LocalCage& c : lc_.cages)
@@ -80,7 +81,7 @@ CageStack App::current_stack() const {
   std::vector<StackCage> level;
   StackCage m;
   m.name = scene_.cage.source;
-  m.method = method(mode_info(ui_.mode).method);
+  m.method = method(mode_info(ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode).method);
   m.options.grid = ui_.grid;
   m.options.basis = ui_.basis == 0 ? "bernstein" : "bspline";
   m.options.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

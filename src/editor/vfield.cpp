@@ -68,14 +68,21 @@ void App::vf_update_base() {
   Scene::VfBaseKey key;
   key.mesh = scene_.mesh.get();
   const bool bound = binding_fits(c, active_which());
+  // with local cages: the stack's deformation, as the session replays it
+  const bool stacked = bound && stack_usable();
   if (bound) {
-    key.binding = scene_.binding.get();
+    key.binding = stacked ? static_cast<const void*>(lc_.binding.get()) : scene_.binding.get();
     key.version = c.version;
     key.posed = c.posed;
+    if (stacked)
+      for (const LocalCage& l : lc_.cages) {
+        key.posed.conservativeResize(key.posed.rows() + l.state.size(), 3);
+        key.posed.bottomRows(l.state.size()) = l.state.posed;
+      }
   }
   if (key == scene_.vf_base_key && scene_.vf_base.rows() == scene_.mesh->num_vertices()) return;
   const double t0 = glfwGetTime();
-  if (!(bound && deform_bound(c, scene_.vf_base))) {
+  if (!(bound && (stacked ? deform_mesh(scene_.vf_base) : deform_bound(c, scene_.vf_base)))) {
     scene_.vf_base = scene_.mesh->V;
     if (c.valid() && c.posed != c.rest->points)
       notify("The control is posed but not bound, so the vector-field tool works on the undeformed mesh; "

@@ -54,7 +54,8 @@ add_test(NAME editor.levels.EditRestShapeRebindsLiveAndUndoes
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Levels.EditRestShapeRebindsLiveAndUndoes)
 set_tests_properties(editor.levels.EditRestShapeRebindsLiveAndUndoes PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-foreach(name DrawnDraggedUndoneSavedReplayed AddedFromPanelDraggedReplayed UnderCoarseCageReplayed)
+foreach(name DrawnDraggedUndoneSavedReplayed AddedFromPanelDraggedReplayed UnderCoarseCageReplayed
+             StrokesOnTopOfTheStackReplayed)
   add_test(NAME editor.locals.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Locals.${name})

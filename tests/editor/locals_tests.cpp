@@ -286,3 +286,41 @@ TEST(Locals, UnderCoarseCageReplayed) {
   expect_replayed(dir, "scene.json", exported, sc.mesh.V, diag);
   fs::remove_all(dir);
 }
+
+// Vector-field strokes on top: a session with a posed local cage and a
+// stroke opens in vector-field mode; the strokes start from the stack's
+// deformation, so the export is the headless replay's.
+TEST(Locals, StrokesOnTopOfTheStackReplayed) {
+  const fs::path dir = window_workdir("cagedeform_locals", "strokes");
+  const Scene sc = write_scene(dir);
+  const double diag = cd::bounding_box(sc.mesh.V).diagonal();
+  {
+    cd::Session s;
+    s.mesh_path = kMesh;
+    s.control_path = (dir / "fine.obj").string();
+    cd::SessionCage lc;
+    lc.path = (dir / "local.obj").string();
+    lc.falloff = 0.15;
+    lc.posed_points = sc.local.points;
+    lc.posed_points.col(1).array() += 0.08 * diag;  // the local cage lifted
+    s.local_cages.push_back(lc);
+    cd::VfStroke stroke;
+    stroke.start.center = sc.mesh.V.row(0).transpose();
+    stroke.start.r_inner = 0.05 * diag;
+    stroke.start.r_outer = 0.2 * diag;
+    stroke.steps.push_back(cd::VfStep::translate(Eigen::Vector3d(0.0, 0.0, 0.05 * diag)));
+    s.strokes.push_back(stroke);
+    cd::save_session((dir / "scene.json").string(), s);
+  }
+  cd::MatrixX3d exported;
+  {
+    Editor ed(dir, {"scene.json"});
+    ed.wait_for([](const json& s) { return s["mode"] == "vfield" && s.contains("locals") &&
+                                           s["locals"]["bound"].get<bool>(); },
+                180s, "vector-field mode over the bound stack");
+    std::this_thread::sleep_for(1000ms);
+    exported = export_through_browser(ed, dir);
+  }
+  expect_replayed(dir, "scene.json", exported, sc.mesh.V, diag);
+  fs::remove_all(dir);
+}
