@@ -510,6 +510,7 @@ class App {
     std::size_t undo = 0, redo = 0;
     const void* undo_back = nullptr;
     std::uint64_t track_edits = 0;
+    std::string locals;  // the local cages and their falloffs
   };
   DocSnapshot doc_;
   std::uint64_t track_edits_ = 0;

@@ -99,7 +99,7 @@ void App::workflow_frame() {
   const bool same = now.mesh == doc_.mesh && now.cage_version == doc_.cage_version &&
                     now.lattice_version == doc_.lattice_version && now.mode == doc_.mode && now.grid == doc_.grid &&
                     now.basis == doc_.basis && now.keys == doc_.keys && now.undo == doc_.undo &&
-                    now.redo == doc_.redo && now.undo_back == doc_.undo_back && now.track_edits == doc_.track_edits &&
+                    now.redo == doc_.redo && now.undo_back == doc_.undo_back && now.track_edits == doc_.track_edits && now.locals == doc_.locals &&
                     now.cage_posed.rows() == doc_.cage_posed.rows() && now.cage_posed == doc_.cage_posed &&
                     now.lattice_posed.rows() == doc_.lattice_posed.rows() && now.lattice_posed == doc_.lattice_posed;
   if (!same) {
@@ -371,6 +371,7 @@ App::DocSnapshot App::take_snapshot() const {
   s.redo = redo_.size();
   s.undo_back = undo_.empty() ? nullptr : static_cast<const void*>(undo_.back().after.data());
   s.track_edits = track_edits_;
+  for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
   return s;
 }
 
