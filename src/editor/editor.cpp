@@ -310,9 +310,10 @@ void App::frame() {
 
   // gizmo and box selection go under the panels
   if (has_editable_control() && active().num_selected() > 0 && ui_.drag != UiState::Drag::Box) {
-    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : selection_centre();
+    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point();
     gizmo_.draw(ImGui::GetBackgroundDrawList(), camera_, ui_.viewport, c, ui_.hovered);
   }
+  draw_cursor();
   if (ui_.mode == Mode::VectorField) vf_draw_handles();
   if (ui_.drag == UiState::Drag::Box) {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
@@ -341,7 +342,8 @@ void App::frame() {
   // layout to settle, then save and quit
   if (frames_after_ready_ >= 0) {
     const bool ready = !loader_.running() && !binder_.running() && !pending_session_ && !pending_vf_entry_ &&
-                       !lv_.binder.running() && !lv_.checker.running() &&
+                       !lv_.binder.running() && !lv_.checker.running() && !lc_.binder.running() &&
+                       !ov_.task.running() &&
                        (scene_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
       if (!scene_.mesh) exit_code_ = 1;

@@ -52,6 +52,9 @@ void App::draw_menu() {
       open_browser(FilePurpose::OpenCage);
     if (ImGui::MenuItem("Open pose (the cage or lattice, moved)...", nullptr, false, has_editable_control()))
       open_browser(FilePurpose::OpenPose);
+    if (ImGui::MenuItem("Add local cage...", nullptr, false,
+                        scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField))
+      open_browser(FilePurpose::OpenLocalCage);
     if (ImGui::BeginMenu("Open recent", !config_.recent_files.empty())) {
       for (const auto& r : config_.recent_files) {
         if (ImGui::MenuItem(fs::path(r).filename().string().c_str())) open_any(r);
@@ -106,6 +109,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Weight view", "V", &ui_.weight_view)) mesh_colors_dirty_ = true;
     ImGui::MenuItem("Show mesh", nullptr, &ui_.show_mesh);
     ImGui::MenuItem("Show cage / lattice", nullptr, &ui_.show_control);
+    if (ImGui::MenuItem("Vertices outside the cage", nullptr, &ov_.show)) ov_.points_dirty = true;
     ImGui::MenuItem("Cage faces", nullptr, &ui_.show_control_faces);
     ImGui::MenuItem("Timeline", nullptr, &wf_.show_timeline);
     ImGui::EndMenu();
@@ -269,6 +273,7 @@ void App::draw_side_panel() {
     if (ImGui::RadioButton("Rotate (E)", gizmo_.mode == GizmoMode::Rotate)) gizmo_.mode = GizmoMode::Rotate;
     ImGui::SameLine();
     if (ImGui::RadioButton("Scale (T)", gizmo_.mode == GizmoMode::Scale)) gizmo_.mode = GizmoMode::Scale;
+    draw_gizmo_options();
     if (c.num_selected() > 0) {
       static_assert(sizeof(float) == 4);
       const glm::dvec3 centre = selection_centre();
@@ -295,7 +300,7 @@ void App::draw_side_panel() {
         GizmoTransform T;
         T.linear = glm::dmat3(R) * glm::dmat3(glm::dvec3(ui_.scale[0], 0, 0), glm::dvec3(0, ui_.scale[1], 0),
                                               glm::dvec3(0, 0, ui_.scale[2]));
-        apply_transform(before, T, centre);
+        apply_transform(before, T, pivot_point());
         push_edit(before, "Rotate/scale");
       }
     } else {
@@ -360,6 +365,15 @@ void App::draw_status_bar() {
     if (has_editable_control())
       ImGui::Text("|  %s: %d points", ui_.mode == Mode::Ffd ? "lattice" : "cage", active().size());
     ImGui::SameLine();
+    if (outside_count() > 0) {
+      ImGui::TextColored(ImVec4(kMarkerColor.r, kMarkerColor.g, kMarkerColor.b, 1.0f), "|  %d outside the cage",
+                         outside_count());
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Mesh vertices outside the rest %s, drawn as orange points (View menu). What the method\n"
+                          "does with them is in the Bind section; fit the cage with Edit rest shape (Ctrl+R).",
+                          ui_.mode == Mode::Ffd ? "lattice" : "cage");
+      ImGui::SameLine();
+    }
     ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", scene_.last_bind_seconds, ui_.deform_ms,
                 ui_.normals_ms);
     if (ImGui::IsItemHovered())
