@@ -146,8 +146,11 @@ TEST(Gizmo, LocalAxesFollowTheNormalPlanesOffTheArrows) {
   const double diag = cd::bounding_box(cage.points).diagonal();
   EXPECT_GT(d.norm(), 1e-3 * diag);
   EXPECT_LT(d.cross(n).norm(), 1e-6 * d.norm()) << "moved along its normal";
-  for (int v = 0; v < int(before.size() / 3); ++v)
-    if (v != i) EXPECT_EQ(point(after, v), point(before, v));
+  for (int v = 0; v < int(before.size() / 3); ++v) {
+    if (v != i) {
+      EXPECT_EQ(point(after, v), point(before, v));
+    }
+  }
 
   // front view: the planes seen edge-on are hidden, none covers an arrow
   xdo("key KP_1");
