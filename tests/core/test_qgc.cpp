@@ -308,3 +308,33 @@ TEST(Qgc, ACancelledBindThrows) {
 }
 
 }  // namespace
+
+// Through the deformer seam on a cage of triangles only: the qgc method's
+// posed mesh is the quadrature path's (quad_green_coordinates with the
+// quadrature path's displacement in double, qgc_deform) and triangle Green's.
+TEST(Qgc, TriangleCageThroughTheSeamEqualsTheQuadraturePath) {
+  const cd::Mesh& full = cd::test::test_mesh("bunny00");
+  cd::Mesh mesh;
+  mesh.V = full.V.topRows(full.num_vertices() / 8);
+  const cd::Control rest = cd::test::enclosing_cage(full.V, 12, 7);
+  ASSERT_EQ(rest.num_quads(), 0);
+  cd::Control posed = rest;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> jitter(0.0, 0.05 * cd::bounding_box(rest.points).diagonal());
+  for (int i = 0; i < posed.num_points(); ++i)
+    for (int a = 0; a < 3; ++a) posed.points(i, a) += jitter(rng);
+  cd::Progress progress;
+  const cd::Deformer* q = cd::find_deformer("qgc");
+  const cd::Deformer* g = cd::find_deformer("green");
+  const cd::Binding bq = q->bind(mesh, rest, {}, progress);
+  const cd::Binding bg = g->bind(mesh, rest, {}, progress);
+  EXPECT_EQ(bq.method, "qgc");
+  MatrixX3d Pq, Pg;
+  q->deform(bq, posed, Pq);
+  g->deform(bg, posed, Pg);
+  const MatrixX3d Pexact =
+      cd::qgc_deform(qgc(mesh.V, rest), mesh.V, rest.points, posed.points, cd::cage_polygons(rest));
+  const double diag = cd::bounding_box(mesh.V).diagonal();
+  EXPECT_LT((Pq - Pg).cwiseAbs().maxCoeff(), 1e-12 * diag);
+  EXPECT_LT((Pq - Pexact).rowwise().norm().maxCoeff(), 1e-5 * diag);
+}

@@ -359,6 +359,10 @@ class QgcDeformer final : public Deformer {
     if (rest.is_lattice() || rest.num_faces() == 0)
       throw InvalidInput("the qgc method needs a closed cage of triangles and quads, not an FFD "
                          "lattice; use --method ffd for lattices.");
+    // Without quads the coordinates are triangle Green coordinates (same
+    // columns, same scaled normals): Green's vectorised closed forms give
+    // them to rounding, several times faster than the quadrature path.
+    if (rest.num_quads() == 0) return find_deformer("green")->bind(mesh, rest, options, progress);
     const MatrixX4i P = cage_polygons(rest);
     const int nv = mesh.num_vertices(), nc = rest.num_points(), nn = qgc_normal_count(P);
     require_memory(4.0 * nv * (static_cast<double>(nc) + nn),
