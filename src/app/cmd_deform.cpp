@@ -87,6 +87,11 @@ int run_deform(const DeformArgs& a) {
     j["outside_vertices"] = binding.outside;
     j["outside_note"] = binding.outside_note;
     j["quads"] = rest.num_quads();
+    if (rest.num_quads() > 0) {  // vertex-polygon pairs: a quad counts once, as drawn
+      j["polygons"] = static_cast<int>(rest.polygons.rows());
+      j["polygon_pairs_per_s"] = double(mesh.num_vertices()) * rest.polygons.rows() /
+                                 std::max(1e-9, bind_total_s - binding.store_seconds);
+    }
     if (!binding.quad_note.empty()) j["quad_note"] = binding.quad_note;
     for (const auto& [key, value] : binding.stats) j[key] = value;
     if (!binding.warnings.empty()) j["warnings"] = binding.warnings;

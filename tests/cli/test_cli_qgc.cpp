@@ -78,6 +78,13 @@ TEST(CliQgc, DeformWritesTheMeshAndReproducesASimilarity) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "qgc");
   EXPECT_EQ(j["quads"], 6);
+  EXPECT_EQ(j["polygons"], 6);
+  // vertex-polygon pairs per second: the 6 quads as drawn, not their 12 triangles
+  EXPECT_NEAR(j["polygon_pairs_per_s"].get<double>(),
+              double(cow.num_vertices()) * 6 / j["bind_s"].get<double>(),
+              1e-6 * j["polygon_pairs_per_s"].get<double>());
+  EXPECT_NEAR(j["pairs_per_s"].get<double>(), 2 * j["polygon_pairs_per_s"].get<double>(),
+              1e-6 * j["pairs_per_s"].get<double>());
   EXPECT_EQ(j["vertices"], cow.num_vertices());
   EXPECT_EQ(r.err.find("split along its diagonal"), std::string::npos) << r.err;
   ASSERT_TRUE(fs::exists(out));
