@@ -84,12 +84,14 @@ void for_rows(int n, double work, Body&& body) {
 }
 
 // Where the per-frame kernel puts row v's displacement d: D itself (float),
-// or the deformed position V_rest + d in float (rounded once) or double.
-// V_rest and the outputs are row-major #V by 3.
+// or the deformed position V_rest + d in double, or (V_rest - o) + d in
+// float (formed in double, rounded once; o is the drawing origin, 0 for world
+// positions). V_rest and the outputs are row-major #V by 3.
 struct RowSink {
   const double* rest = nullptr;  // V_rest, or null to store d
   float* f = nullptr;            // float output, or null
   double* d = nullptr;           // double output (with rest), or null
+  double o[3] = {0.0, 0.0, 0.0}; // origin subtracted from V_rest for the float output
   void operator()(std::ptrdiff_t v, float x, float y, float z) const {
     const std::ptrdiff_t i = 3 * v;
     if (!rest) {
@@ -97,9 +99,9 @@ struct RowSink {
     } else if (d) {
       d[i] = rest[i] + x, d[i + 1] = rest[i + 1] + y, d[i + 2] = rest[i + 2] + z;
     } else {
-      f[i] = static_cast<float>(rest[i] + x);
-      f[i + 1] = static_cast<float>(rest[i + 1] + y);
-      f[i + 2] = static_cast<float>(rest[i + 2] + z);
+      f[i] = static_cast<float>((rest[i] - o[0]) + x);
+      f[i + 1] = static_cast<float>((rest[i + 1] - o[1]) + y);
+      f[i + 2] = static_cast<float>((rest[i + 2] - o[2]) + z);
     }
   }
 };
@@ -253,6 +255,16 @@ void Deformer::deform(const Binding& b, const Control& posed, MatrixX3f& P) cons
   RowSink sink;
   sink.rest = b.rest_vertices.data();
   sink.f = P.data();
+  apply_binding(*this, b, posed, sink);
+}
+
+void Deformer::deform(const Binding& b, const Control& posed, const Eigen::RowVector3d& origin,
+                      MatrixX3f& P) const {
+  P.resize(b.num_vertices, 3);
+  RowSink sink;
+  sink.rest = b.rest_vertices.data();
+  sink.f = P.data();
+  for (int k = 0; k < 3; ++k) sink.o[k] = origin[k];
   apply_binding(*this, b, posed, sink);
 }
 

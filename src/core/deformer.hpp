@@ -84,6 +84,12 @@ class Deformer {
   // Deformed positions in float (#V by 3), for drawing: V_rest + D rounded
   // once; the rest pose gives float(V_rest) exactly.
   void deform(const Binding& binding, const Control& posed, MatrixX3f& P) const;
+  // Deformed positions relative to an origin O, in float (#V by 3), for
+  // drawing far from the world origin: (V_rest - O) + D formed in double and
+  // rounded once, so the rest pose gives float(V_rest - O) exactly and the
+  // float spacing is that of the mesh's size, not of its distance from 0.
+  void deform(const Binding& binding, const Control& posed, const Eigen::RowVector3d& origin,
+              MatrixX3f& P) const;
 
   // For methods with a Psi term: N' - N_rest (#T by 3) for the posed control.
   // Empty for the others.

@@ -228,7 +228,8 @@ void App::install_loaded(LoadedScene& loaded) {
     redo_.clear();
     scene_.mesh = loaded.mesh;
     scene_.mesh_name = fs::path(loaded.mesh->path).filename().string();
-    scene_.deformed = loaded.mesh->V.cast<float>();
+    scene_.origin.o = bounding_box(loaded.mesh->V).center().transpose();
+    scene_.deformed = scene_.origin.local(loaded.mesh->V);
     update_normals();
     mesh_topology_dirty_ = mesh_positions_dirty_ = true;
     const Box b = bounding_box(loaded.mesh->V);
@@ -395,7 +396,10 @@ bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
   // costs more than the work (and competes with a running bind)
   const double work = double(scene_.binding->num_vertices) * scene_.binding->num_controls;
   omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
-  d->deform(*scene_.binding, posed, out);
+  if constexpr (std::is_same_v<Matrix, MatrixX3f>)
+    d->deform(*scene_.binding, posed, scene_.origin.o, out);  // for drawing: relative to the origin
+  else
+    d->deform(*scene_.binding, posed, out);
   return true;
 }
 
@@ -444,15 +448,16 @@ void App::update_deformation() {
   try {
     MatrixX3d P;
     if (ui_.mode != Mode::VectorField && stack_usable() && deform_mesh(P)) {
-      scene_.deformed = P.cast<float>();
+      scene_.deformed = scene_.origin.local(P);
     } else if (binding_usable()) {
       deform_bound(bound_control(), scene_.deformed);
     } else if (ui_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
-      scene_.deformed = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions.cast<float>()
-                                                                                  : scene_.mesh->V.cast<float>();
+      scene_.deformed = scene_.origin.local(scene_.vf_positions.rows() == scene_.mesh->num_vertices()
+                                                ? scene_.vf_positions
+                                                : scene_.mesh->V);
     } else {
-      scene_.deformed = scene_.mesh->V.cast<float>();
+      scene_.deformed = scene_.origin.local(scene_.mesh->V);
     }
     deformed_layered_ = false;
     ++layer_gen_;
@@ -483,7 +488,7 @@ void App::update_normals() {
 void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
-  if (!deform_mesh(P)) P = scene_.deformed.cast<double>();
+  if (!deform_mesh(P)) P = scene_.origin.world(scene_.deformed);
   std::vector<VfStroke> strokes = scene_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
@@ -504,7 +509,7 @@ void App::poll_layering() {
   if (r->tag != layer_gen_ || ui_.mode == Mode::VectorField || !scene_.mesh ||
       r->value->rows() != scene_.mesh->num_vertices())
     return;
-  scene_.deformed = r->value->cast<float>();
+  scene_.deformed = scene_.origin.local(*r->value);
   update_normals();
   deformed_layered_ = true;
   mesh_positions_dirty_ = state_dirty_ = true;
@@ -575,7 +580,7 @@ void App::upload() {
     }
   }
   if (control_positions_dirty_ && c && c->valid()) {
-    renderer_->set_control_positions(c->posed.cast<float>());
+    renderer_->set_control_positions(scene_.origin.local(c->posed));
     ++upload_count_;
     control_positions_dirty_ = false;
   }

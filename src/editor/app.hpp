@@ -34,6 +34,7 @@
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
 #include "editor/outside_view.hpp"
+#include "editor/render_origin.hpp"
 #include "editor/renderer.hpp"
 #include "editor/task.hpp"
 
@@ -78,7 +79,8 @@ struct Scene {
   Which binding_which = Which::Cage;
   std::uint64_t binding_version = 0;
   int binding_grid = 0;  // harmonic: the grid it was bound on (0: another method)
-  MatrixX3f deformed, normals;  // #V by 3, what is drawn and exported
+  RenderOrigin origin;          // what the drawing is relative to (the rest mesh's box centre)
+  MatrixX3f deformed, normals;  // #V by 3, what is drawn: deformed is relative to origin
   double last_bind_seconds = 0.0;
   std::string mesh_name;
   // Vector-field strokes are layered on top of the cage or lattice deformation,

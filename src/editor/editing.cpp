@@ -203,7 +203,7 @@ void App::frame_selection(bool all) {
     for (int i = 0; i < c.size(); ++i)
       if (c.selected[i]) pts.row(k++) = c.posed.row(i);
   } else if (scene_.mesh) {
-    pts = scene_.deformed.cast<double>();
+    pts = scene_.origin.world(scene_.deformed);
     if (has_editable_control()) {
       MatrixX3d both(pts.rows() + c.size(), 3);
       both << pts, c.posed;
@@ -232,7 +232,7 @@ void App::export_obj(const std::string& path) {
   } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
     P = scene_.vf_positions;
   } else {
-    P = scene_.deformed.cast<double>();
+    P = scene_.origin.world(scene_.deformed);
     layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
     if (layered) apply_strokes(P, scene_.vf_strokes);
   }

@@ -415,8 +415,10 @@ void App::render_scene() {
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   const float sx = float(fbw) / std::max(ww, 1), sy = float(fbh) / std::max(wh, 1);
   const int x = int(vp.x * sx), y = int(fbh - (vp.y + vp.h) * sy), w = int(vp.w * sx), h = int(vp.h * sy);
-  const glm::mat4 VP(camera_.view_projection(vp));
-  const glm::mat4 V(camera_.view());
+  // GPU positions are relative to the render origin O: the matrices are
+  // view * translate(O), formed in double and rounded once
+  const glm::mat4 VP(camera_.view_projection(vp) * scene_.origin.shift());
+  const glm::mat4 V(camera_.view() * scene_.origin.shift());
   DrawSettings s;
   s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr && !ls_shown();  // the level set replaces it
   s.flat = ui_.flat;

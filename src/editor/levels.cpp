@@ -239,7 +239,7 @@ void App::levels_upload() {
   for (const ControlState* g : ghosts)
     for (const auto& [a, b] : g->edges)
       for (int v : {a, b})
-        for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(g->posed(v, k)));
+        scene_.origin.push(xyz, g->posed(v, 0), g->posed(v, 1), g->posed(v, 2));
   renderer_->set_ghost_lines(xyz);
   ++upload_count_;
 }

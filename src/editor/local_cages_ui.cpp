@@ -67,7 +67,7 @@ void App::locals_upload() {
       const ControlState& c = lc_.cages[i].state;
       for (const auto& [a, b] : c.edges)
         for (int v : {a, b})
-          for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(c.posed(v, k)));
+          scene_.origin.push(xyz, c.posed(v, 0), c.posed(v, 1), c.posed(v, 2));
     }
   if (!lc_.lines_dirty && xyz == lc_.lines_seen) return;
   lc_.lines_dirty = false;

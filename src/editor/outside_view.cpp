@@ -71,7 +71,7 @@ void App::outside_upload() {
   std::vector<float> xyz;
   if (ov_.known && ov_.show && scene_.mesh && scene_.deformed.rows() == scene_.mesh->num_vertices()) {
     xyz.reserve(ov_.rows.size() * 3);
-    for (int v : ov_.rows)
+    for (int v : ov_.rows)  // the drawn positions, relative to the render origin already
       for (int k = 0; k < 3; ++k) xyz.push_back(scene_.deformed(v, k));
   }
   renderer_->set_marker_points(xyz);

@@ -120,8 +120,9 @@ void App::write_state_file() {
     // not while a drag runs: its JSON takes longer than the frame (a
     // snapshot with it follows the release)
     if (ui_.drag == UiState::Drag::None && !modal_.active()) {
-      std::vector<float> d(scene_.deformed.data(), scene_.deformed.data() + scene_.deformed.size());
-      j["deformed"] = d;
+      // world positions: the drawn ones plus the render origin, in double
+      const MatrixX3d w = scene_.origin.world(scene_.deformed);
+      j["deformed"] = std::vector<double>(w.data(), w.data() + w.size());
     }
   }
   workflow_state(j);

@@ -102,7 +102,8 @@ void App::vf_update_base() {
 bool App::pick_mesh(glm::dvec2 m, glm::dvec3& hit) const {
   if (!scene_.mesh) return false;
   const Ray r = camera_.ray(m.x, m.y, ui_.viewport);
-  const Eigen::Vector3d o = to_eigen(r.origin), d = to_eigen(r.dir);
+  // the drawn positions are relative to the render origin: so is the ray
+  const Eigen::Vector3d o = to_eigen(r.origin) - scene_.origin.o.transpose(), d = to_eigen(r.dir);
   const auto& F = scene_.mesh->F;
   const auto& P = scene_.deformed;
   double best = std::numeric_limits<double>::infinity();
@@ -270,7 +271,7 @@ void App::vf_update_overlay() {
         for (int i = 0; i < nu; ++i) {
           const Eigen::Vector3d q[6] = {p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j), p(i + 1, j + 1), p(i, j + 1)};
           for (const auto& v : q) {
-            xyz.insert(xyz.end(), {float(v.x()), float(v.y()), float(v.z())});
+            scene_.origin.push(xyz, v.x(), v.y(), v.z());
             rgba.insert(rgba.end(), col, col + 4);
           }
         }

@@ -115,7 +115,7 @@ void App::ls_upload() {
       const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
       const float shade = float(0.35 + 0.65 * std::abs(n.dot(light)));  // two-sided Lambert
       for (const Eigen::Vector3d* p : {&a, &b, &c}) {
-        xyz.insert(xyz.end(), {float(p->x()), float(p->y()), float(p->z())});
+        scene_.origin.push(xyz, p->x(), p->y(), p->z());
         rgba.insert(rgba.end(), {0.62f * shade, 0.78f * shade, 0.70f * shade, 1.0f});
       }
     }
