@@ -3,7 +3,10 @@
 // machine's origin) is drawn, picked, dragged and exported as the same scene
 // at the origin. Float spacing at |x| ~ 3e4 is ~2e-3, about a pixel of this
 // view: drawn in world float, the mesh would be quantised (jagged outline,
-// shading noise from the quantised normals).
+// shading noise from the quantised normals). Run against the binary before
+// the render origin, this test fails: 6.8% of the pixels differ and the far
+// mesh's state is 9.8e-4 off (the click and the drag alone already matched:
+// the camera, picking and the gizmo were in double before).
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <unistd.h>
@@ -128,6 +131,7 @@ TEST(Origin, FarSceneDrawnPickedDraggedExportedAsAtTheOrigin) {
   EXPECT_GE(double(same) / n, 0.99) << n - same << " of " << n << " pixels differ";
   std::printf("screenshots: %ld of %ld pixels differ (mesh %ld px), world-float rounding %.3g\n", n - same, n,
               mesh_px, world_float_err);
+  std::fflush(stdout);  // before the next fork: the child's freopen would flush it again
 
   // (b) the same clicks select the same vertex, the same drag moves it by
   // the same amount; (c) the rest export gives back the input vertices
@@ -156,4 +160,5 @@ TEST(Origin, FarSceneDrawnPickedDraggedExportedAsAtTheOrigin) {
   EXPECT_LE(rel, 1e-9) << "the rest export gives back the input vertices";
   std::printf("drag: near dx %.9g, far dx %.9g; deformed mesh difference %.3g; rest export relative error %.3g\n",
               near_dx, far_dx, mesh_err, rel);
+  std::fflush(stdout);
 }
