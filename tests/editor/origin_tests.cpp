@@ -4,9 +4,11 @@
 // at the origin. Float spacing at |x| ~ 3e4 is ~2e-3, about a pixel of this
 // view: drawn in world float, the mesh would be quantised (jagged outline,
 // shading noise from the quantised normals). Run against the binary before
-// the render origin, this test fails: 6.8% of the pixels differ and the far
-// mesh's state is 9.8e-4 off (the click and the drag alone already matched:
-// the camera, picking and the gizmo were in double before).
+// the render origin (editor2 at 004dc61), this test fails three ways: 6.8% of
+// the pixels differ, the 3D cursor (a ray cast on the drawn mesh) lands
+// 2.8e-4 off, the far mesh's positions are 9.8e-4 off. The cage-vertex click
+// and the gizmo drag matched there too: they project control points in
+// double.
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <unistd.h>
@@ -76,9 +78,12 @@ Image screenshot(const fs::path& dir, const SceneFiles& f) {
   return im;
 }
 
-// What a person does with the scene: export at rest (Ctrl+E, Return), then
-// click the most isolated cage vertex and drag the gizmo's x arrow 80 px.
+// What a person does with the scene: Shift+right click where the mesh's
+// box centre projects (the 3D cursor lands where the ray hits the drawn
+// mesh), export at rest (Ctrl+E, Return), then click the most isolated cage
+// vertex and drag the gizmo's x arrow 80 px.
 struct Session {
+  Eigen::Vector3d cursor = Eigen::Vector3d::Constant(NAN);
   int clicked = -1;
   std::vector<double> rest_points, moved_points, moved_deformed;
   cd::MatrixX3d exported;
@@ -88,6 +93,21 @@ Session edit(const fs::path& dir, const SceneFiles& f) {
   Editor ed(dir, {f.mesh, f.cage});
   const json s0 = settled_default_scene(ed);
   r.rest_points = vec(s0["control"]["points"]);
+  const auto M = vec(s0["view_projection"]);  // column-major, world
+  const auto vp = vec(s0["viewport"]);
+  const cd::MatrixX3d V = cd::read_mesh(f.mesh).V;
+  const Eigen::RowVector3d mc = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff());
+  double h[4];
+  for (int k = 0; k < 4; ++k) h[k] = M[k] * mc.x() + M[4 + k] * mc.y() + M[8 + k] * mc.z() + M[12 + k];
+  auto [px, py] = ed.screen(s0, vp[0] + (h[0] / h[3] * 0.5 + 0.5) * vp[2], vp[1] + (0.5 - h[1] / h[3] * 0.5) * vp[3]);
+  move_to(px, py);
+  xdo("keydown shift");
+  xdo("click 3");
+  xdo("keyup shift");
+  const json sc = ed.wait_for([](const json& s) { return s["gizmo_options"]["cursor_set"].get<bool>(); }, 10s,
+                              "the 3D cursor");
+  const auto& c = sc["gizmo_options"]["cursor"];
+  r.cursor = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
   r.exported = export_through_browser(ed, dir);
   std::this_thread::sleep_for(300ms);
   const json s1 = ed.state();
@@ -137,6 +157,9 @@ TEST(Origin, FarSceneDrawnPickedDraggedExportedAsAtTheOrigin) {
   // the same amount; (c) the rest export gives back the input vertices
   const Session sn = edit(near_dir, near_files), sf = edit(far_dir, far_files);
   ASSERT_GE(sn.clicked, 0);
+  // the ray hits the drawn mesh at the same place
+  EXPECT_LT((sf.cursor - kOffset.transpose() - sn.cursor).norm(), 1e-6 * diag)
+      << "near cursor " << sn.cursor.transpose() << ", far " << sf.cursor.transpose();
   EXPECT_EQ(sf.clicked, sn.clicked) << "the far scene projects its vertices where the near one does";
   ASSERT_EQ(sn.moved_points.size(), sf.moved_points.size());
   ASSERT_EQ(sn.moved_points.size(), sn.rest_points.size());
@@ -158,7 +181,8 @@ TEST(Origin, FarSceneDrawnPickedDraggedExportedAsAtTheOrigin) {
   double rel = 0;
   for (int v = 0; v < V_far.rows(); ++v) rel = std::max(rel, (sf.exported.row(v) - V_far.row(v)).norm() / V_far.row(v).norm());
   EXPECT_LE(rel, 1e-9) << "the rest export gives back the input vertices";
-  std::printf("drag: near dx %.9g, far dx %.9g; deformed mesh difference %.3g; rest export relative error %.3g\n",
-              near_dx, far_dx, mesh_err, rel);
+  std::printf("3D cursor difference %.3g; drag: near dx %.9g, far dx %.9g; deformed mesh difference %.3g; "
+              "rest export relative error %.3g\n",
+              (sf.cursor - kOffset.transpose() - sn.cursor).norm(), near_dx, far_dx, mesh_err, rel);
   std::fflush(stdout);
 }
