@@ -93,14 +93,37 @@ inline double max3(double a, double b, double c) {
   return m > c ? m : c;
 }
 
+// atan2(y, x) to within 3e-8 rad, branch-free so a SIMD loop keeps it in
+// registers: the octant reduction to a = min/max in [0, 1], then Abramowitz
+// and Stegun 4.4.49's polynomial for atan a (|error| <= 2e-8). For sums
+// whose error may grow with the number of terms as long as it stays far
+// below π: the winding number.
+inline double atan2_coarse(double y, double x) {
+  const double ay = y < 0 ? -y : y, ax = x < 0 ? -x : x;
+  const double mx = ay > ax ? ay : ax, mn = ay > ax ? ax : ay;
+  const double a = mn / (mx > 0 ? mx : 1.0);
+  const double s = a * a;
+  double r = -0.0040540580;
+  r = r * s + 0.0218612288;
+  r = r * s - 0.0559098861;
+  r = r * s + 0.0964200441;
+  r = r * s - 0.1390853351;
+  r = r * s + 0.1994653599;
+  r = r * s - 0.3332985605;
+  r = (r * s + 0.9999993329) * a;
+  r = ay > ax ? 0.5 * kPi - r : r;
+  r = x < 0 ? kPi - r : r;
+  return y < 0 ? -r : r;
+}
+
 // Per-thread scratch for the vectorised evaluation.
 struct Scratch {
-  std::vector<double> ux, uy, uz, d;          // per cage vertex
+  std::vector<double> ux, uy, uz, d, id;      // per cage vertex (id = 1 / d)
   std::vector<double> w0, w1, w2;             // per triangle
   std::vector<int> onface;                    // per triangle
   std::vector<double> g;                      // per triangle: the 12 gathered inputs, SoA
   explicit Scratch(int nc, int nt)
-      : ux(nc), uy(nc), uz(nc), d(nc), w0(nt), w1(nt), w2(nt), onface(nt), g(12 * size_t(nt)) {}
+      : ux(nc), uy(nc), uz(nc), d(nc), id(nc), w0(nt), w1(nt), w2(nt), onface(nt), g(12 * size_t(nt)) {}
 };
 
 // The same pseudocode, rewritten for SIMD over triangles with exact forms
@@ -134,6 +157,7 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
     if (dj < eps_d && at_vertex < 0) at_vertex = j;
     d[j] = dj;
     const double inv = 1.0 / dj;
+    s.id[j] = inv;
     ux[j] = dx * inv;
     uy[j] = dy * inv;
     uz[j] = dz * inv;
@@ -155,9 +179,9 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
          *gdc = gdb + nt;
   for (int t = 0; t < nt; ++t) {
     const int a = f0[t], b = f1[t], c = f2[t];
-    gax[t] = ux[a], gay[t] = uy[a], gaz[t] = uz[a], gda[t] = d[a];
-    gbx[t] = ux[b], gby[t] = uy[b], gbz[t] = uz[b], gdb[t] = d[b];
-    gcx[t] = ux[c], gcy[t] = uy[c], gcz[t] = uz[c], gdc[t] = d[c];
+    gax[t] = ux[a], gay[t] = uy[a], gaz[t] = uz[a], gda[t] = s.id[a];
+    gbx[t] = ux[b], gby[t] = uy[b], gbz[t] = uz[b], gdb[t] = s.id[b];
+    gcx[t] = ux[c], gcy[t] = uy[c], gcz[t] = uz[c], gdc[t] = s.id[c];
   }
   int any_onface = 0;
   double solid = 0.0;
@@ -179,26 +203,28 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
     const double t0 = atan2(s0, k0), t1 = atan2(s1, k1), t2 = atan2(s2, k2);
     const double h = 0.5 * (t0 + t1 + t2);
     const double det = ax * x0 + ay * y0 + az * z0;
-    solid += 2.0 * atan2(det, 1.0 + k0 + k1 + k2);
+    solid += 2.0 * atan2_coarse(det, 1.0 + k0 + k1 + k2);
     // |s_i| <= eps for some i, i.e. |det| <= eps * max_i(sin θ_{i+1} sin θ_{i-1}):
     // x outside t on its plane (or on the line of one of its edges).
     const double adet = (det < 0 ? -det : det);
-    const double pmax = max3(s1 * s2, s2 * s0, s0 * s1);
+    const double s12 = s1 * s2, s20 = s2 * s0, s01 = s0 * s1;
+    const double pmax = max3(s12, s20, s01);
     const int coplanar = adet <= kMvcEpsilon * pmax;
     const int on = kPi - h < kMvcEpsilon;
     any_onface |= on;
     onface[t] = on;
     const int skip = on | coplanar;
-    const double sd = skip ? 1.0 : s1 * s2;
-    const double se = skip ? 1.0 : s2 * s0;
-    const double sf = skip ? 1.0 : s0 * s1;
-    const double c0 = (k0 - k1 * k2) / sd;
-    const double c1 = (k1 - k2 * k0) / se;
-    const double c2 = (k2 - k0 * k1) / sf;
-    const double inv = 1.0 / (skip ? 1.0 : det);
-    const double e0 = (t0 - c1 * t2 - c2 * t1) * s0 * inv / gda[t];
-    const double e1 = (t1 - c2 * t0 - c0 * t2) * s1 * inv / gdb[t];
-    const double e2 = (t2 - c0 * t1 - c1 * t0) * s2 * inv / gdc[t];
+    // One division for the five reciprocals: with q = 1 / (s0 s1 s2 det),
+    // 1 / (s_{i+1} s_{i-1}) = s_i det q and s_i / det = s_i² s_{i+1} s_{i-1} q.
+    const double q = 1.0 / (skip ? 1.0 : s0 * s12 * det);
+    const double qd = q * det;
+    const double c0 = (k0 - k1 * k2) * (s0 * qd);
+    const double c1 = (k1 - k2 * k0) * (s1 * qd);
+    const double c2 = (k2 - k0 * k1) * (s2 * qd);
+    const double g = s0 * s12 * q;  // 1 / det
+    const double e0 = (t0 - c1 * t2 - c2 * t1) * s0 * g * gda[t];
+    const double e1 = (t1 - c2 * t0 - c0 * t2) * s1 * g * gdb[t];
+    const double e2 = (t2 - c0 * t1 - c1 * t0) * s2 * g * gdc[t];
     w0[t] = skip ? 0.0 : e0;
     w1[t] = skip ? 0.0 : e1;
     w2[t] = skip ? 0.0 : e2;
