@@ -10,7 +10,7 @@
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
-#include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
 
 #include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
@@ -347,8 +347,7 @@ class MvcDeformer final : public Deformer {
     const int nc = rest.num_points();
     Binding b;
     // Written once, in float, by the thread that computes each row.
-    b.dense.resize(mesh.num_vertices(), nc);
-    advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());
+    b.dense = take_weight_matrix(mesh.num_vertices(), nc);
     std::vector<char> outside;
     mvc_rows(mesh.V, rest.points, rest.faces, progress, &outside, [&](int i, const double* w) {
       float* r = b.dense.data() + static_cast<std::ptrdiff_t>(i) * nc;

@@ -1,0 +1,28 @@
+#pragma once
+// Storage for the float weight matrices binds write (Binding::dense, psi).
+// A fresh matrix is advised huge pages and left unwritten, so the threads
+// that fill it are the first to touch its pages. A matrix given back (the
+// binding a new one replaced, in the editor) is kept and handed to the next
+// bind that asks for exactly its number of entries: a rebind of the same
+// mesh and cage writes into pages already mapped instead of faulting in
+// fresh ones. Thread-safe.
+#include <cstddef>
+
+#include "core/deformer.hpp"
+
+namespace cd {
+
+// A rows by cols matrix, uninitialised: a kept one with rows * cols entries
+// if there is one (reshaped, not reallocated), else a new huge-page-advised
+// allocation.
+MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
+
+// Keeps b's dense and psi matrices for later takes (at most two matrices and
+// 2 GiB are kept; older ones are freed). b is left without them.
+void give_back_weights(Binding&& b);
+
+// Frees every kept matrix; what they hold in bytes.
+void release_weight_storage();
+std::size_t kept_weight_bytes();
+
+}  // namespace cd

@@ -1,0 +1,79 @@
+// The weight storage a rebind reuses: what is given back comes back for a
+// matrix of the same number of entries, and a bind into such storage (left
+// full of NaN by the test) writes every entry, equal to a fresh bind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/deformer.hpp"
+#include "core/weight_storage.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+using cd::Binding;
+using cd::MatrixXfR;
+
+TEST(WeightStorage, GivenBackStorageReturnsForTheSameEntryCountOnly) {
+  cd::release_weight_storage();
+  Binding b;
+  b.dense = cd::take_weight_matrix(300, 40);
+  ASSERT_EQ(b.dense.rows(), 300);
+  ASSERT_EQ(b.dense.cols(), 40);
+  const float* kept = b.dense.data();
+  cd::give_back_weights(std::move(b));
+  EXPECT_EQ(b.dense.size(), 0);
+  EXPECT_EQ(cd::kept_weight_bytes(), sizeof(float) * 300 * 40);
+  const MatrixXfR other = cd::take_weight_matrix(301, 40);  // another count: fresh
+  EXPECT_NE(other.data(), kept);
+  const MatrixXfR same = cd::take_weight_matrix(40, 300);  // the same count, reshaped
+  EXPECT_EQ(same.data(), kept);
+  EXPECT_EQ(same.rows(), 40);
+  EXPECT_EQ(cd::kept_weight_bytes(), 0u);
+}
+
+TEST(WeightStorage, KeepsTheTwoNewestMatrices) {
+  cd::release_weight_storage();
+  const float* data[3];
+  for (int k = 0; k < 3; ++k) {
+    Binding b;
+    b.dense = cd::take_weight_matrix(100 + k, 10);
+    data[k] = b.dense.data();
+    cd::give_back_weights(std::move(b));
+  }
+  EXPECT_EQ(cd::kept_weight_bytes(), sizeof(float) * 10 * (101 + 102));
+  EXPECT_EQ(cd::take_weight_matrix(102, 10).data(), data[2]);
+  EXPECT_EQ(cd::take_weight_matrix(101, 10).data(), data[1]);
+  EXPECT_EQ(cd::kept_weight_bytes(), 0u);
+  cd::release_weight_storage();
+}
+
+TEST(WeightStorage, ABindIntoReusedStorageWritesEveryEntryAsAFreshBind) {
+  const cd::Mesh& mesh = cd::test::test_mesh("cow");
+  const cd::Control cage = cd::test::enclosing_cage(mesh.V);
+  const cd::Deformer* mvc = cd::find_deformer("mvc");
+  cd::BindOptions o;
+  cd::Progress p;
+  cd::release_weight_storage();
+  const Binding fresh = mvc->bind(mesh, cage, o, p);
+  ASSERT_GT(fresh.dense.size(), 0);
+  Binding poisoned;
+  poisoned.dense = MatrixXfR::Constant(fresh.dense.rows(), fresh.dense.cols(),
+                                       std::numeric_limits<float>::quiet_NaN());
+  const float* reused = poisoned.dense.data();
+  cd::give_back_weights(std::move(poisoned));
+  const Binding again = mvc->bind(mesh, cage, o, p);
+  EXPECT_EQ(again.dense.data(), reused) << "the rebind should have taken the storage given back";
+  ASSERT_EQ(again.dense.rows(), fresh.dense.rows());
+  ASSERT_EQ(again.dense.cols(), fresh.dense.cols());
+  long nan = 0, differ = 0;
+  for (Eigen::Index i = 0; i < fresh.dense.size(); ++i) {
+    nan += std::isnan(again.dense.data()[i]);
+    differ += again.dense.data()[i] != fresh.dense.data()[i];
+  }
+  EXPECT_EQ(nan, 0);
+  EXPECT_EQ(differ, 0);
+}
+
+}  // namespace
