@@ -224,8 +224,7 @@ void App::install_loaded(LoadedScene& loaded) {
     remove_parent_cage();
     locals_apply_session(Session{});  // local cages belong to their mesh
     lv_.kept_falloff = 0.0;
-    undo_.clear();
-    redo_.clear();
+    history_.clear();
     scene_.mesh = loaded.mesh;
     scene_.mesh_name = fs::path(loaded.mesh->path).filename().string();
     scene_.origin.o = bounding_box(loaded.mesh->V).center().transpose();
@@ -280,8 +279,7 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   C.version++;
   C.source = std::move(source);
   // edits of the old cage no longer apply
-  std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Cage; });
-  std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Cage; });
+  history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
   control_topology_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -308,8 +306,7 @@ void App::make_lattice(bool keep_pose) {
     L.posed = rest->points;
     L.selected.assign(L.size(), 0);
     // edits of the old lattice no longer apply
-    std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Lattice; });
-    std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Lattice; });
+    history_.erase_if([](const Edit& e) { return e.which == Which::Lattice; });
   }
   L.edges = lattice_edges(spec);
   L.version++;

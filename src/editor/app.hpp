@@ -29,6 +29,7 @@
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
+#include "editor/history.hpp"
 #include "editor/mesh_normals.hpp"
 #include "editor/modal_transform.hpp"
 #include "editor/levels.hpp"
@@ -49,27 +50,6 @@ struct ModeInfo {
 };
 const std::vector<ModeInfo>& modes();
 const ModeInfo& mode_info(Mode m);
-
-// Mesh: vector-field strokes; Keys: the timeline; Parent: the coarse cage; Rest: the fine cage's rest shape;
-// Local: a local cage (Edit::version names it)
-enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3, Parent = 4, Rest = 5, Local = 6 };
-
-struct Edit {
-  Which which;
-  std::uint64_t version;  // Cage/Lattice: the control's version; Mesh: Scene::vf_base_serial
-  MatrixX3d before, after;
-  std::string label;
-  // Mesh edits: the recorded strokes before and after (replayed when the
-  // base under them changed since, so undo still gives the right positions).
-  std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
-  // Keys edits: the keyframe track before and after.
-  std::shared_ptr<const KeyframeTrack> track_before, track_after;
-  std::size_t bytes() const;  // what it holds in memory, roughly (for the history's cap)
-  // Rest edits: before/after are the rest points, version names their
-  // RestExtra in LevelsUi::rest_extras (bindings and drawn points).
-};
-// The undo history's one cap: the oldest edits go once the history holds more.
-inline constexpr std::size_t kHistoryBytes = std::size_t(512) << 20;
 
 struct Scene {
   std::shared_ptr<const Mesh> mesh;
@@ -336,7 +316,7 @@ class App {
   void selection_changed();
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
   void push_edit(const MatrixX3d& before, std::string label);
-  void push_history(Edit e);  // onto the undo history (redo cleared, the cap kept)
+  void push_history(Edit e);  // history_.push, and the state file is rewritten
   void undo();
   void redo();
   void frame_selection(bool all);
@@ -377,7 +357,7 @@ class App {
   void ls_upload();
   bool ls_shown() const;
   void ls_draw_panel();
-  std::deque<Edit> undo_, redo_;
+  History history_;
   Task<Binding> binder_;
   // The vector-field strokes replayed on top of a cage or lattice deformation
   // (modes 1-4), off the UI thread; tag = layer_gen_ when started.

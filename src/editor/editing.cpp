@@ -102,38 +102,19 @@ void App::push_edit(const MatrixX3d& before, std::string label) {
   push_history({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
 }
 
-std::size_t Edit::bytes() const {
-  std::size_t b = sizeof(Edit) + label.size() + std::size_t(before.size() + after.size()) * sizeof(double);
-  for (const auto* s : {strokes_before.get(), strokes_after.get()})
-    if (s)
-      for (const VfStroke& k : *s) b += sizeof(VfStroke) + k.steps.size() * sizeof(VfStep);
-  for (const auto* t : {track_before.get(), track_after.get()})
-    if (t) b += sizeof(KeyframeTrack) + t->keys().size() * (sizeof(Keyframe) + std::size_t(t->num_points()) * 3 * sizeof(double));
-  return b;
-}
-
 void App::push_history(Edit e) {
-  undo_.push_back(std::move(e));
-  redo_.clear();
-  // one cap for every kind of edit, in bytes; the newest edit always stays
-  std::size_t total = 0;
-  for (const Edit& x : undo_) total += x.bytes();
-  while (undo_.size() > 1 && total > kHistoryBytes) {
-    total -= undo_.front().bytes();
-    undo_.pop_front();
-  }
+  history_.push(std::move(e));
   state_dirty_ = true;
 }
 
 void App::undo() {
-  while (!undo_.empty()) {
-    Edit e = std::move(undo_.back());
-    undo_.pop_back();
+  while (auto taken = history_.take_undo()) {
+    Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
       track_ = *e.track_before;
       ++track_edits_;
       notify("Undid " + e.label + ".");
-      redo_.push_back(std::move(e));
+      history_.undone(std::move(e));
       state_dirty_ = true;
       return;
     }
@@ -142,18 +123,18 @@ void App::undo() {
       // the snapshot holds while the base is the one it was taken on
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_before, same_base ? &e.before : nullptr);
-      redo_.push_back(std::move(e));
+      history_.undone(std::move(e));
       return;
     }
     if (e.which == Which::Rest) {
       if (!rest_undo(e, false)) continue;  // stale
-      redo_.push_back(std::move(e));
+      history_.undone(std::move(e));
       return;
     }
     ControlState* c = edit_target(e);
     if (!c || c->posed.rows() != e.before.rows()) continue;  // stale
     c->posed = e.before;
-    redo_.push_back(std::move(e));
+    history_.undone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
   }
@@ -161,14 +142,13 @@ void App::undo() {
 }
 
 void App::redo() {
-  while (!redo_.empty()) {
-    Edit e = std::move(redo_.back());
-    redo_.pop_back();
+  while (auto taken = history_.take_redo()) {
+    Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
       track_ = *e.track_after;
       ++track_edits_;
       notify("Redid " + e.label + ".");
-      undo_.push_back(std::move(e));
+      history_.redone(std::move(e));
       state_dirty_ = true;
       return;
     }
@@ -176,18 +156,18 @@ void App::redo() {
       if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
-      undo_.push_back(std::move(e));
+      history_.redone(std::move(e));
       return;
     }
     if (e.which == Which::Rest) {
       if (!rest_undo(e, true)) continue;
-      undo_.push_back(std::move(e));
+      history_.redone(std::move(e));
       return;
     }
     ControlState* c = edit_target(e);
     if (!c || c->posed.rows() != e.after.rows()) continue;  // stale
     c->posed = e.after;
-    undo_.push_back(std::move(e));
+    history_.redone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
   }

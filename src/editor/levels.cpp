@@ -44,8 +44,7 @@ void App::remove_parent_cage() {
     shift_fine_history(-lv_.applied);
     control_positions_dirty_ = deform_dirty_ = true;
   }
-  std::erase_if(undo_, [](const Edit& e) { return e.which == Which::Parent; });
-  std::erase_if(redo_, [](const Edit& e) { return e.which == Which::Parent; });
+  history_.erase_if([](const Edit& e) { return e.which == Which::Parent; });
   const std::uint64_t version = parent_.version + 1;  // never reused: bindings are keyed on it
   parent_ = ControlState{};
   parent_.version = version;
@@ -64,22 +63,18 @@ void App::remove_parent_cage() {
 }
 
 void App::shift_fine_history(const MatrixX3d& delta) {
-  const auto shift = [&](std::deque<Edit>& edits) {
-    for (Edit& e : edits) {
-      if (e.which == Which::Rest) {
-        const auto it = lv_.rest_extras.find(e.version);
-        if (it == lv_.rest_extras.end()) continue;
-        if (it->second.posed_before.rows() == delta.rows()) it->second.posed_before += delta;
-        if (it->second.posed_after.rows() == delta.rows()) it->second.posed_after += delta;
-        continue;
-      }
-      if (e.which != Which::Cage || e.version != scene_.cage.version) continue;
-      if (e.before.rows() == delta.rows()) e.before += delta;
-      if (e.after.rows() == delta.rows()) e.after += delta;
+  history_.for_each([&](Edit& e) {
+    if (e.which == Which::Rest) {
+      const auto it = lv_.rest_extras.find(e.version);
+      if (it == lv_.rest_extras.end()) return;
+      if (it->second.posed_before.rows() == delta.rows()) it->second.posed_before += delta;
+      if (it->second.posed_after.rows() == delta.rows()) it->second.posed_after += delta;
+      return;
     }
-  };
-  shift(undo_);
-  shift(redo_);
+    if (e.which != Which::Cage || e.version != scene_.cage.version) return;
+    if (e.before.rows() == delta.rows()) e.before += delta;
+    if (e.after.rows() == delta.rows()) e.after += delta;
+  });
 }
 
 void App::levels_frame() {

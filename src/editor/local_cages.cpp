@@ -166,12 +166,11 @@ void App::locals_frame() {
 }
 
 void App::shift_local_history(const LocalCage& c, const MatrixX3d& delta) {
-  for (auto* edits : {&undo_, &redo_})
-    for (Edit& e : *edits) {
-      if (e.which != Which::Local || e.version != c.state.version) continue;
-      if (e.before.rows() == delta.rows()) e.before += delta;
-      if (e.after.rows() == delta.rows()) e.after += delta;
-    }
+  history_.for_each([&](Edit& e) {
+    if (e.which != Which::Local || e.version != c.state.version) return;
+    if (e.before.rows() == delta.rows()) e.before += delta;
+    if (e.after.rows() == delta.rows()) e.after += delta;
+  });
 }
 
 ControlState* App::edit_target(const Edit& e) {
@@ -218,8 +217,7 @@ void App::remove_local_cage(int i) {
   if (i < 0 || i >= static_cast<int>(lc_.cages.size())) return;
   const std::uint64_t v = lc_.cages[i].state.version;
   const auto stale = [v](const Edit& e) { return e.which == Which::Local && e.version == v; };
-  std::erase_if(undo_, stale);
-  std::erase_if(redo_, stale);
+  history_.erase_if(stale);
   lc_.cages.erase(lc_.cages.begin() + i);
   lc_.active = -1;
   control_topology_dirty_ = mesh_colors_dirty_ = deform_dirty_ = true;
@@ -239,8 +237,7 @@ void App::locals_to_session(Session& s) const {
 
 void App::locals_apply_session(const Session& s) {
   const auto local = [](const Edit& e) { return e.which == Which::Local; };
-  std::erase_if(undo_, local);
-  std::erase_if(redo_, local);
+  history_.erase_if(local);
   lc_.binder.cancel();
   lc_.cages.clear();
   lc_.active = -1;

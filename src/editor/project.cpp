@@ -367,9 +367,9 @@ App::DocSnapshot App::take_snapshot() const {
   s.grid = ui_.grid;
   s.basis = ui_.basis;
   s.keys = int(track_.keys().size());
-  s.undo = undo_.size();
-  s.redo = redo_.size();
-  s.undo_back = undo_.empty() ? nullptr : static_cast<const void*>(undo_.back().after.data());
+  s.undo = history_.undo_size();
+  s.redo = history_.redo_size();
+  s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
   s.track_edits = track_edits_;
   for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
   return s;

@@ -18,8 +18,8 @@ bool same(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() 
 
 // Pushes the rest edit from before to after (rest points) with its extra,
 // dropping the extras no recorded edit names any more.
-void push_rest_edit(std::deque<Edit>& undo, std::deque<Edit>& redo, LevelsUi& lv, MatrixX3d before, MatrixX3d after,
-                    std::string label, RestExtra extra) {
+void push_rest_edit(History& history, LevelsUi& lv, MatrixX3d before, MatrixX3d after, std::string label,
+                    RestExtra extra) {
   Edit e;
   e.which = Which::Rest;
   e.version = ++lv.rest_serial;
@@ -27,10 +27,9 @@ void push_rest_edit(std::deque<Edit>& undo, std::deque<Edit>& redo, LevelsUi& lv
   e.after = std::move(after);
   e.label = std::move(label);
   lv.rest_extras[e.version] = std::move(extra);
-  undo.push_back(std::move(e));
-  redo.clear();
+  history.push(std::move(e));
   std::erase_if(lv.rest_extras, [&](const auto& kv) {
-    for (const Edit& x : undo)
+    for (const Edit& x : history.undo_edits())
       if (x.which == Which::Rest && x.version == kv.first) return false;
     return true;
   });
@@ -86,9 +85,9 @@ void App::rest_mode_frame() {
   if (lv_.rest_pending && ui_.drag == UiState::Drag::None) {
     lv_.rest_pending = false;
     // the gizmo recorded the drag as a pose edit: the rest edit replaces it
-    if (!undo_.empty() && undo_.back().which == Which::Cage) undo_.pop_back();
+    if (history_.can_undo() && history_.undo_back()->which == Which::Cage) history_.pop_undo_back();
     if (same(lv_.rest_before, c.rest->points)) return;  // cancelled
-    push_rest_edit(undo_, redo_, lv_, lv_.rest_before, c.rest->points, "rest edit",
+    push_rest_edit(history_, lv_, lv_.rest_before, c.rest->points, "rest edit",
                    {lv_.binding_before, nullptr, lv_.posed_before, c.posed});
     state_dirty_ = true;
   }
@@ -129,7 +128,7 @@ void App::apply_pose_as_rest_action() {
   const MatrixX3d before = c.rest->points;
   RestExtra extra{binding_fits(c, Which::Cage) ? scene_.binding : nullptr, nullptr, c.posed, c.posed};
   set_fine_rest(rest, nullptr);
-  push_rest_edit(undo_, redo_, lv_, before, rest, "apply pose as rest", std::move(extra));
+  push_rest_edit(history_, lv_, before, rest, "apply pose as rest", std::move(extra));
   lv_.rest_seen = c.posed;
   notify("The pose is the cage's rest shape now; the mesh is rebound to it.");
 }

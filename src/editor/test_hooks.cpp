@@ -68,8 +68,8 @@ void App::write_state_file() {
   j["idle_waits"] = idle_waits_;
   j["bind_running"] = binder_.running();
   j["loading"] = loader_.running();
-  j["undo_steps"] = undo_.size();
-  j["redo_steps"] = redo_.size();
+  j["undo_steps"] = history_.undo_size();
+  j["redo_steps"] = history_.redo_size();
   j["error"] = ui_.error_pending ? ui_.error_message : "";
   j["gizmo_mode"] = int(gizmo_.mode);
   j["ortho"] = camera_.ortho;

@@ -81,8 +81,8 @@ void App::draw_menu() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
-    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, !undo_.empty())) undo();
-    if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z / Ctrl+Y", false, !redo_.empty())) redo();
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.can_undo())) undo();
+    if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z / Ctrl+Y", false, history_.can_redo())) redo();
     ImGui::Separator();
     if (ImGui::MenuItem("Select all", "A")) select_all(true);
     if (ImGui::MenuItem("Select none", "Alt+A")) select_all(false);
@@ -331,7 +331,7 @@ void App::draw_side_panel() {
                                               mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
       if (!map.complete()) ImGui::TextColored(ImVec4(1, 0.8f, 0.35f, 1), "%d points have no mirror partner", int(map.unpaired.size()));
     }
-    ImGui::Text("Undo steps: %zu   redo: %zu", undo_.size(), redo_.size());
+    ImGui::Text("Undo steps: %zu   redo: %zu", history_.undo_size(), history_.redo_size());
   }
   ImGui::Spacing();
 

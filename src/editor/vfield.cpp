@@ -338,10 +338,9 @@ void App::vf_draw_panel() {
     ImGui::TextWrapped("%d stroke%s on the undeformed mesh", n, n == 1 ? "" : "s");
   ImGui::BeginDisabled(n == 0);
   if (ImGui::Button("Remove the strokes") && scene_.mesh) {
-    undo_.push_back({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
-                     std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes),
-                     std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
-    redo_.clear();
+    history_.push({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
+                   std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes),
+                   std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
     vf_set_strokes({}, &scene_.vf_base);
   }
   ImGui::EndDisabled();

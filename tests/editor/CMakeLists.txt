@@ -1,6 +1,12 @@
 # Editor tests: the real `cagedeform` binary under Xvfb, driven with xdotool
 # as a person would (mouse moves, clicks, drags, key presses). The test program
 # starts the editor, watches its --state-file snapshots and its output files.
+
+# The editor's model without GL (history): plain unit tests.
+add_executable(editor_model_tests history_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/history.cpp)
+target_include_directories(editor_model_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(editor_model_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(editor_model_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)
 find_program(XVFB_RUN xvfb-run)
 find_program(XDOTOOL xdotool)
 if(NOT XVFB_RUN OR NOT XDOTOOL)
