@@ -221,6 +221,7 @@ void App::install_loaded(LoadedScene& loaded) {
   if (loaded.mesh) {
     // a new mesh: controls, history and binding of the old one go
     scene_ = Scene{};
+    bind_.forget();
     remove_parent_cage();
     locals_apply_session(Session{});  // local cages belong to their mesh
     lv_.kept_falloff = 0.0;
@@ -333,7 +334,7 @@ void App::set_mode(Mode m) {
 
 // ------------------------------------------------------------------ binding
 
-void App::cancel_bind() { binder_.cancel(); }
+void App::cancel_bind() { bind_.cancel(); }
 
 void App::request_bind() {
   // in vector-field mode: the control under the strokes, unless its binding
@@ -356,24 +357,11 @@ void App::request_bind() {
   // (and the GL driver's threads) still get the CPU the moment they need it,
   // and the loop sleeps while nothing changes
   opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  auto mesh = scene_.mesh;
-  auto rest = c.rest;
-  bind_which_ = bound_which();
-  bind_version_ = c.version;
-  bind_grid_ = m == Mode::Harmonic ? opt.grid : 0;
-  bind_method_ = d->name();
-  last_bind_error_.clear();
-  binder_.start([d, mesh, rest, opt](Progress& p) {
-    omp_set_num_threads(opt.threads);  // this thread's parallel regions only
-    Binding b = d->bind(*mesh, *rest, opt, p);
-    return b;
-  });
+  bind_.start(d, scene_.mesh, c.rest, opt, {bound_which(), c.version, m == Mode::Harmonic ? opt.grid : 0});
 }
 
 bool App::binding_fits(const ControlState& c, Which which) const {
-  return scene_.binding && c.valid() && scene_.binding_which == which && scene_.binding_version == c.version &&
-         scene_.binding->num_controls == c.size() &&
-         scene_.binding->num_vertices == (scene_.mesh ? scene_.mesh->num_vertices() : -1);
+  return bind_.fits(c, which, scene_.mesh ? scene_.mesh->num_vertices() : -1);
 }
 
 bool App::binding_usable() const {
@@ -386,17 +374,18 @@ bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
   posed.points = c.posed;
   posed.faces = c.rest->faces;
   posed.lattice = c.rest->lattice;
-  const Deformer* d = find_deformer(scene_.binding->method);
-  if (!d) d = find_deformer(bind_method_);
+  const Binding& binding = *bind_.binding();
+  const Deformer* d = find_deformer(binding.method);
+  if (!d) d = find_deformer(bind_.method());
   if (!d) return false;
   // small products run on this thread alone: waking an OpenMP team
   // costs more than the work (and competes with a running bind)
-  const double work = double(scene_.binding->num_vertices) * scene_.binding->num_controls;
+  const double work = double(binding.num_vertices) * binding.num_controls;
   omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
   if constexpr (std::is_same_v<Matrix, MatrixX3f>)
-    d->deform(*scene_.binding, posed, scene_.origin.o, out);  // for drawing: relative to the origin
+    d->deform(binding, posed, scene_.origin.o, out);  // for drawing: relative to the origin
   else
-    d->deform(*scene_.binding, posed, out);
+    d->deform(binding, posed, out);
   return true;
 }
 
@@ -413,21 +402,15 @@ void App::poll_tasks() {
       error(r->error);
     }
   }
-  if (auto r = binder_.poll()) {
+  if (auto r = bind_.poll()) {
     if (r->value) {
-      scene_.binding = std::shared_ptr<const Binding>(r->value);
-      scene_.binding_which = bind_which_;
-      scene_.binding_version = bind_version_;
-      scene_.last_bind_seconds = r->seconds;
-      scene_.binding_grid = bind_grid_;
       deform_dirty_ = true;
       mesh_colors_dirty_ = true;
       state_dirty_ = true;
-      if (!scene_.binding->outside_note.empty()) notify(scene_.binding->outside_note, true);
-      if (!scene_.binding->quad_note.empty()) notify(scene_.binding->quad_note, true);
-      for (const std::string& w : scene_.binding->warnings) error(w);
+      if (!r->value->outside_note.empty()) notify(r->value->outside_note, true);
+      if (!r->value->quad_note.empty()) notify(r->value->quad_note, true);
+      for (const std::string& w : r->value->warnings) error(w);
     } else {
-      last_bind_error_ = r->error;
       error(r->error);
     }
   }
@@ -533,7 +516,7 @@ void App::upload() {
     std::vector<float> w(n, 0.0f);
     const ControlState& c = bound_control();
     if (binding_usable()) {
-      const Binding& b = *scene_.binding;
+      const Binding& b = *bind_.binding();
       std::vector<int> sel;
       for (int i = 0; i < c.size(); ++i)
         if (c.selected[i]) sel.push_back(i);

@@ -23,6 +23,7 @@
 #include "core/keyframes.hpp"
 #include "core/selection_tools.hpp"
 #include "core/session.hpp"
+#include "editor/bind_service.hpp"
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
@@ -54,14 +55,8 @@ const ModeInfo& mode_info(Mode m);
 struct Scene {
   std::shared_ptr<const Mesh> mesh;
   ControlState cage, lattice;
-  // The binding in use and what it was computed for.
-  std::shared_ptr<const Binding> binding;
-  Which binding_which = Which::Cage;
-  std::uint64_t binding_version = 0;
-  int binding_grid = 0;  // harmonic: the grid it was bound on (0: another method)
   RenderOrigin origin;          // what the drawing is relative to (the rest mesh's box centre)
   MatrixX3f deformed, normals;  // #V by 3, what is drawn: deformed is relative to origin
-  double last_bind_seconds = 0.0;
   std::string mesh_name;
   // Vector-field strokes are layered on top of the cage or lattice deformation,
   // as a session replays them: vf_positions = the strokes applied in order to
@@ -358,7 +353,7 @@ class App {
   bool ls_shown() const;
   void ls_draw_panel();
   History history_;
-  Task<Binding> binder_;
+  BindService bind_;  // the binding in use (what it was computed for) and the bind job
   // The vector-field strokes replayed on top of a cage or lattice deformation
   // (modes 1-4), off the UI thread; tag = layer_gen_ when started.
   Task<MatrixX3d> layer_task_;
@@ -381,12 +376,6 @@ class App {
   void poll_layering();
   Task<LoadedScene> loader_;
   std::string loader_label_;
-  // what the running bind job was asked for
-  Which bind_which_ = Which::Cage;
-  std::uint64_t bind_version_ = 0;
-  int bind_grid_ = 0;
-  std::string bind_method_;
-  std::string last_bind_error_;
   std::vector<KeyEvent> keys_;
   struct DeferredRelease {
     int key, scancode, mods;

@@ -223,11 +223,11 @@ void App::export_obj(const std::string& path) {
 }
 
 void App::export_weights(const std::string& path) {
-  if (!scene_.binding) throw InvalidInput("there are no weights to export yet; bind first.");
-  write_npy(path, scene_.binding->weights().cast<float>());
+  if (!bind_.binding()) throw InvalidInput("there are no weights to export yet; bind first.");
+  write_npy(path, bind_.binding()->weights().cast<float>());
   last_save_folder_ = fs::path(path).parent_path().string();
-  notify("Exported the " + std::to_string(scene_.binding->num_vertices) + " x " +
-         std::to_string(scene_.binding->num_controls) + " weights to " + path);
+  notify("Exported the " + std::to_string(bind_.binding()->num_vertices) + " x " +
+         std::to_string(bind_.binding()->num_controls) + " weights to " + path);
 }
 
 void App::open_browser(FilePurpose p) {

@@ -252,7 +252,7 @@ void App::frame() {
   // the loop sleeps in glfwWaitEvents until an event or the next deadline
   // (a message that expires, the autosave check).
   const double now0 = glfwGetTime();
-  const bool tasks = binder_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
+  const bool tasks = bind_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
                      sequence_task_.running() || ls_task_.running() || lv_.binder.running() || lv_.checker.running();
   const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < 0.3 ||
                          !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
@@ -341,7 +341,7 @@ void App::frame() {
   // screenshot mode: once the scene is loaded and bound, a few frames for the
   // layout to settle, then save and quit
   if (frames_after_ready_ >= 0) {
-    const bool ready = !loader_.running() && !binder_.running() && !pending_session_ && !pending_vf_entry_ &&
+    const bool ready = !loader_.running() && !bind_.running() && !pending_session_ && !pending_vf_entry_ &&
                        !lv_.binder.running() && !lv_.checker.running() && !lc_.binder.running() &&
                        !ov_.task.running() &&
                        (scene_.mesh || ui_.error_pending);
@@ -397,7 +397,7 @@ void App::frame() {
   if (frame_log_) {
     const FrameTimes& t = ui_.times;
     std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f\n", frame_index_, interval, work,
-                 binder_.running() ? 1 : 0, loader_.running() ? 1 : 0, binder_.retiring(), wait_ms, t.ui_ms,
+                 bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms, t.ui_ms,
                  t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
     std::fflush(frame_log_);
   }
@@ -434,7 +434,7 @@ void App::render_scene() {
   // The same while a gizmo drag or a G/R/S runs, when a full-resolution
   // scene took longer than 20 ms to draw (llvmpipe on a big mesh).
   const bool editing = ui_.drag == UiState::Drag::Gizmo || modal_.active();
-  const int div = (renderer_->software() && ((navigating && binder_.running()) ||
+  const int div = (renderer_->software() && ((navigating && bind_.running()) ||
                                              ((navigating || editing) && full_scene_ms_ > 20.0)))
                       ? 2
                       : 1;

@@ -88,7 +88,7 @@ void App::handle_shortcuts() {
           control_positions_dirty_ = deform_dirty_ = true;
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
-        } else if (binder_.running()) {
+        } else if (bind_.running()) {
           cancel_bind();
         }
         break;

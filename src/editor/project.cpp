@@ -87,7 +87,7 @@ void App::workflow_frame() {
   report_mirror_pairs();
   // a session saved in vector-field mode: its strokes go on the under mode's
   // deformation, so the mode is entered once that binding is there (or failed)
-  if (pending_vf_entry_ && !pending_session_ && !loader_.running() && !binder_.running()) {
+  if (pending_vf_entry_ && !pending_session_ && !loader_.running() && !bind_.running()) {
     pending_vf_entry_ = false;
     const bool was_dirty = wf_.dirty;
     set_mode(Mode::VectorField);

@@ -46,9 +46,7 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   if (followed) lv_.fine_version = c.version;  // the coarse displacement in the drawn points stays
   lv_.rest_edited = true;
   if (binding && binding->num_controls == c.size() && same(binding->rest.points, points)) {
-    scene_.binding = std::move(binding);
-    scene_.binding_which = Which::Cage;
-    scene_.binding_version = c.version;
+    bind_.adopt(std::move(binding), Which::Cage, c.version);
   } else {
     request_bind();
   }
@@ -76,7 +74,7 @@ void App::rest_mode_frame() {
       lv_.rest_pending = true;
       lv_.rest_before = c.rest->points;
       lv_.posed_before = lv_.rest_seen;
-      lv_.binding_before = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+      lv_.binding_before = binding_fits(c, Which::Cage) ? bind_.binding() : nullptr;
     }
     const MatrixX3d delta = c.posed - lv_.rest_seen;
     lv_.rest_seen = c.posed;
@@ -99,7 +97,7 @@ bool App::rest_undo(Edit& e, bool redo) {
   const auto it = lv_.rest_extras.find(e.version);
   if (!c.valid() || it == lv_.rest_extras.end() || !same(c.rest->points, redo ? e.before : e.after)) return false;
   RestExtra& x = it->second;
-  const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+  const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? bind_.binding() : nullptr;
   if (redo) {
     if (now) x.binding_before = now;
     set_fine_rest(e.after, x.binding_after);
@@ -126,7 +124,7 @@ void App::apply_pose_as_rest_action() {
     return;
   }
   const MatrixX3d before = c.rest->points;
-  RestExtra extra{binding_fits(c, Which::Cage) ? scene_.binding : nullptr, nullptr, c.posed, c.posed};
+  RestExtra extra{binding_fits(c, Which::Cage) ? bind_.binding() : nullptr, nullptr, c.posed, c.posed};
   set_fine_rest(rest, nullptr);
   push_rest_edit(history_, lv_, before, rest, "apply pose as rest", std::move(extra));
   lv_.rest_seen = c.posed;

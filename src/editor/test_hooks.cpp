@@ -61,12 +61,12 @@ void App::write_state_file() {
   j["view_projection"] = m;  // column-major
   j["mode"] = mode_info(ui_.mode).method;
   j["bound"] = binding_usable();
-  j["binding_method"] = scene_.binding ? scene_.binding->method : "";
-  j["binding_grid"] = scene_.binding ? scene_.binding_grid : 0;
-  j["bind_seconds"] = scene_.last_bind_seconds;
+  j["binding_method"] = bind_.binding() ? bind_.binding()->method : "";
+  j["binding_grid"] = bind_.binding() ? bind_.grid() : 0;
+  j["bind_seconds"] = bind_.seconds();
   j["grid_field"] = {ui_.grid_field[0], ui_.grid_field[1]};
   j["idle_waits"] = idle_waits_;
-  j["bind_running"] = binder_.running();
+  j["bind_running"] = bind_.running();
   j["loading"] = loader_.running();
   j["undo_steps"] = history_.undo_size();
   j["redo_steps"] = history_.redo_size();

@@ -201,10 +201,10 @@ void App::advance_playback() {
 void App::export_sequence(const std::string& pattern) {
   if (track_.empty()) throw InvalidInput("the timeline has no keys; set one with K before exporting a sequence.");
   if (!binding_usable()) throw InvalidInput("the control is not bound yet; bind it before exporting a sequence.");
-  const Deformer* d = find_deformer(scene_.binding->method);
-  if (!d) throw InvalidInput("the method " + scene_.binding->method + " is not available in this build.");
+  const Deformer* d = find_deformer(bind_.binding()->method);
+  if (!d) throw InvalidInput("the method " + bind_.binding()->method + " is not available in this build.");
   auto mesh = scene_.mesh;
-  auto binding = scene_.binding;
+  auto binding = bind_.binding();
   auto rest = bound_control().rest;
   KeyframeTrack track = track_;
   track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);

@@ -71,7 +71,7 @@ void App::draw_menu() {
       open_browser(FilePurpose::ExportObj);
     if (ImGui::MenuItem("Export posed cage or lattice...", "Ctrl+Alt+E", false, active().valid()))
       open_browser(FilePurpose::ExportPosedControl);
-    if (ImGui::MenuItem("Export weights (.npy)...", "Ctrl+Shift+E", false, scene_.binding != nullptr))
+    if (ImGui::MenuItem("Export weights (.npy)...", "Ctrl+Shift+E", false, bind_.binding() != nullptr))
       open_browser(FilePurpose::ExportWeights);
     if (ImGui::MenuItem("Export sequence...", nullptr, false, !track_.empty() && binding_usable()))
       open_browser(FilePurpose::ExportSequence);
@@ -231,26 +231,26 @@ void App::draw_side_panel() {
   ImGui::SameLine();
   ImGui::Checkbox("auto-bind", &ui_.auto_bind);
   help_marker("Bind again whenever the method, its parameters or the cage change.");
-  if (binder_.running()) {
-    const double f = binder_.fraction();
+  if (bind_.running()) {
+    const double f = bind_.fraction();
     // the stage on its own wrapped line: a centred bar label loses both ends
     char label[64];
-    const std::string st = binder_.stage();
-    ImGui::TextWrapped("%s", st.empty() ? bind_method_.c_str() : st.c_str());
-    std::snprintf(label, sizeof label, "%.0f%%  %.1fs", f * 100.0, binder_.elapsed());
+    const std::string st = bind_.stage();
+    ImGui::TextWrapped("%s", st.empty() ? bind_.method().c_str() : st.c_str());
+    std::snprintf(label, sizeof label, "%.0f%%  %.1fs", f * 100.0, bind_.elapsed());
     ImGui::ProgressBar(static_cast<float>(f), ImVec2(-80.0f * ui_.ui_scale, 0), label);
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(-1, 0))) cancel_bind();
-    if (scene_.binding) ImGui::TextDisabled("the previous binding stays in use meanwhile");
+    if (bind_.binding()) ImGui::TextDisabled("the previous binding stays in use meanwhile");
   } else if (binding_usable()) {
-    ImGui::Text("Bound: %s, %.2f s", scene_.binding->method.c_str(), scene_.last_bind_seconds);
-    if (!scene_.binding->outside_note.empty() || !scene_.binding->quad_note.empty()) {
+    ImGui::Text("Bound: %s, %.2f s", bind_.binding()->method.c_str(), bind_.seconds());
+    if (!bind_.binding()->outside_note.empty() || !bind_.binding()->quad_note.empty()) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.8f, 0.4f, 1));
-      if (!scene_.binding->outside_note.empty()) ImGui::TextWrapped("%s", scene_.binding->outside_note.c_str());
-      if (!scene_.binding->quad_note.empty()) ImGui::TextWrapped("%s", scene_.binding->quad_note.c_str());
+      if (!bind_.binding()->outside_note.empty()) ImGui::TextWrapped("%s", bind_.binding()->outside_note.c_str());
+      if (!bind_.binding()->quad_note.empty()) ImGui::TextWrapped("%s", bind_.binding()->quad_note.c_str());
       ImGui::PopStyleColor();
     }
-  } else if (!last_bind_error_.empty()) {
+  } else if (!bind_.last_error().empty()) {
     ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "Bind failed");
   } else {
     ImGui::TextDisabled("not bound");
@@ -374,7 +374,7 @@ void App::draw_status_bar() {
                           ui_.mode == Mode::Ffd ? "lattice" : "cage");
       ImGui::SameLine();
     }
-    ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", scene_.last_bind_seconds, ui_.deform_ms,
+    ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", bind_.seconds(), ui_.deform_ms,
                 ui_.normals_ms);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("The last deformation: the product W(C - C_rest) and the vertex normals.\n"

@@ -71,7 +71,7 @@ void App::vf_update_base() {
   // with local cages: the stack's deformation, as the session replays it
   const bool stacked = bound && stack_usable();
   if (bound) {
-    key.binding = stacked ? static_cast<const void*>(lc_.binding.get()) : scene_.binding.get();
+    key.binding = stacked ? static_cast<const void*>(lc_.binding.get()) : bind_.binding().get();
     key.version = c.version;
     key.posed = c.posed;
     if (stacked)

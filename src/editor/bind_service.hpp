@@ -1,0 +1,71 @@
+#pragma once
+// The editor's bind service: the binding in use, what it was computed for, and
+// the background job computing the next one. No GL, no ImGui. A running bind
+// leaves the binding in use untouched until poll() installs its result.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/deformer.hpp"
+#include "core/mesh.hpp"
+#include "editor/control_state.hpp"
+#include "editor/history.hpp"  // Which
+#include "editor/task.hpp"
+
+namespace cd::editor {
+
+// What a binding was (or is being) computed for: the control as `which`, that
+// control's version, and for harmonic the grid (0 for other methods).
+struct BindKey {
+  Which which = Which::Cage;
+  std::uint64_t version = 0;
+  int grid = 0;
+};
+
+class BindService {
+ public:
+  // Cancels the running bind (if any) and starts d->bind(*mesh, *rest, opt) on
+  // the worker with opt.threads OpenMP threads, for key. d, mesh and rest
+  // must not be null; mesh and rest are shared with the worker.
+  void start(const Deformer* d, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Control> rest,
+             const BindOptions& opt, BindKey key);
+  void cancel() { task_.cancel(); }
+  // Once the running bind is done (exactly once per bind): on success its
+  // binding becomes the one in use, for the key start() was given, with its
+  // time; on failure the error is kept (last_error()). Nullopt meanwhile and
+  // when the bind was cancelled.
+  std::optional<TaskResult<Binding>> poll();
+  // Uses b (computed elsewhere) for the control `which` at version; the grid
+  // and the bind time stay as they were.
+  void adopt(std::shared_ptr<const Binding> b, Which which, std::uint64_t version);
+  // No binding in use any more (a new mesh); a running bind goes on.
+  void forget();
+
+  // Whether the binding in use was computed for control c as `which` and for
+  // a mesh of num_vertices vertices (the counts match, the version is c's).
+  bool fits(const ControlState& c, Which which, int num_vertices) const;
+
+  const std::shared_ptr<const Binding>& binding() const { return binding_; }  // null: none yet
+  const BindKey& key() const { return key_; }         // what binding() was computed for
+  int grid() const { return key_.grid; }              // harmonic: binding()'s grid; 0: another method
+  double seconds() const { return seconds_; }         // how long binding()'s bind took
+  const std::string& method() const { return method_; }  // the method last started
+  const std::string& last_error() const { return error_; }  // the last bind's failure; empty: none since start
+
+  bool running() const { return task_.running(); }
+  double fraction() const { return task_.fraction(); }
+  std::string stage() const { return task_.stage(); }
+  double elapsed() const { return task_.elapsed(); }
+  int retiring() const { return task_.retiring(); }
+
+ private:
+  Task<Binding> task_;
+  BindKey asked_;  // what the running job was started for
+  std::string method_, error_;
+  std::shared_ptr<const Binding> binding_;
+  BindKey key_;
+  double seconds_ = 0.0;
+};
+
+}  // namespace cd::editor
