@@ -18,8 +18,10 @@ namespace {
 const char* const kPivotNames[] = {"median point", "bounding box centre", "3D cursor"};
 }
 
-glm::dmat3 App::gizmo_frame() const {
-  if (!ui_.local_axes || !has_editable_control()) return glm::dmat3(1.0);
+glm::dmat3 App::gizmo_frame() const { return ui_.local_axes ? selection_frame() : glm::dmat3(1.0); }
+
+glm::dmat3 App::selection_frame() const {
+  if (!has_editable_control()) return glm::dmat3(1.0);
   const ControlState& c = active();
   if (c.rest->is_lattice() || c.rest->num_faces() == 0) return glm::dmat3(1.0);
   // the sum of the area-weighted normals of the faces around the selected

@@ -19,6 +19,8 @@ bool App::modal_begin(int glfw_key) {
   const ImVec2 p = ImGui::GetIO().MousePos;
   m.start_mouse = glm::dvec2(p.x, p.y);
   m.centre = pivot_point();
+  m.gizmo_local = ui_.local_axes;
+  m.local_frame = selection_frame();
   m.before = active().posed;
   modal_ = std::move(m);
   state_dirty_ = true;

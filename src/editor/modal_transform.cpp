@@ -25,10 +25,20 @@ double typed_value(const std::string& t) {
 
 }  // namespace
 
+glm::dvec3 ModalTransform::axis_direction() const { return axis_local ? local_frame[axis] : unit(axis); }
+
 bool ModalTransform::key(int k) {
   if (k == GLFW_KEY_X || k == GLFW_KEY_Y || k == GLFW_KEY_Z) {
     const int a = k - GLFW_KEY_X;
-    axis = axis == a ? -1 : a;
+    if (axis != a) {
+      axis = a;
+      axis_local = gizmo_local;
+    } else if (axis_local == gizmo_local) {
+      axis_local = !gizmo_local;
+    } else {
+      axis = -1;
+      axis_local = false;
+    }
     return true;
   }
   if (k >= GLFW_KEY_0 && k <= GLFW_KEY_9) typed += char('0' + (k - GLFW_KEY_0));
@@ -46,17 +56,17 @@ GizmoTransform modal_transform(const ModalTransform& m, const Camera& cam, const
   glm::dvec3 cs(0.0);
   cam.project(m.centre, vp, cs);
   const glm::dvec2 c(cs.x, cs.y);
-  // the screen direction of a world axis at the pivot, per world unit
-  auto screen_axis = [&](int a) {
+  // the screen direction of the locked axis at the pivot, per world unit
+  auto screen_axis = [&]() {
     const double L = cam.pixel_size_at(m.centre, vp) * 100.0;
     glm::dvec3 t(0.0);
-    cam.project(m.centre + L * unit(a), vp, t);
+    cam.project(m.centre + L * m.axis_direction(), vp, t);
     return (glm::dvec2(t.x, t.y) - c) / L;
   };
   switch (m.kind) {
     case ModalTransform::Kind::Grab: {
       if (!std::isnan(v)) {
-        T.translation = v * unit(m.axis < 0 ? 0 : m.axis);
+        T.translation = v * (m.axis < 0 ? unit(0) : m.axis_direction());
         break;
       }
       const glm::dvec2 d = mouse - m.start_mouse;
@@ -64,14 +74,14 @@ GizmoTransform modal_transform(const ModalTransform& m, const Camera& cam, const
         const double px = cam.pixel_size_at(m.centre, vp);
         T.translation = px * (d.x * cam.right() - d.y * cam.up());
       } else {
-        const glm::dvec2 s = screen_axis(m.axis);
+        const glm::dvec2 s = screen_axis();
         const double s2 = glm::dot(s, s);
-        T.translation = s2 > 1e-18 ? glm::dot(d, s) / s2 * unit(m.axis) : glm::dvec3(0.0);
+        T.translation = s2 > 1e-18 ? glm::dot(d, s) / s2 * m.axis_direction() : glm::dvec3(0.0);
       }
       break;
     }
     case ModalTransform::Kind::Rotate: {
-      glm::dvec3 n = m.axis < 0 ? -cam.forward() : unit(m.axis);
+      glm::dvec3 n = m.axis < 0 ? -cam.forward() : m.axis_direction();
       double angle;
       if (!std::isnan(v)) {
         angle = glm::radians(v);
@@ -93,7 +103,7 @@ GizmoTransform modal_transform(const ModalTransform& m, const Camera& cam, const
       if (m.axis < 0) {
         T.linear = glm::dmat3(f);
       } else {
-        const glm::dvec3 e = unit(m.axis);
+        const glm::dvec3 e = m.axis_direction();
         T.linear = glm::dmat3(1.0) + (f - 1.0) * glm::outerProduct(e, e);
       }
       break;
@@ -105,8 +115,9 @@ GizmoTransform modal_transform(const ModalTransform& m, const Camera& cam, const
 
 std::string ModalTransform::describe(const GizmoTransform& T) const {
   const char* names[] = {"", "Move", "Rotate", "Scale"};
-  const char* axes[] = {" X", " Y", " Z"};
-  std::string s = std::string(names[int(kind)]) + (axis >= 0 ? axes[axis] : "");
+  const char* axes[] = {"X", "Y", "Z"};
+  std::string s = names[int(kind)];
+  if (axis >= 0) s += std::string(axis_local ? " local " : " world ") + axes[axis];
   char buf[96];
   if (!typed.empty()) {
     std::snprintf(buf, sizeof buf, "  %s%s", typed.c_str(), kind == Kind::Rotate ? " deg" : "");
@@ -115,7 +126,7 @@ std::string ModalTransform::describe(const GizmoTransform& T) const {
   } else {
     std::snprintf(buf, sizeof buf, "  %s", kind == Kind::Rotate ? "(drag around the pivot)" : "(drag from the pivot)");
   }
-  return s + buf + "   Enter/click: confirm, Esc/right click: cancel, X/Y/Z: axis, type a value";
+  return s + buf + "   Enter/click: confirm, Esc/right click: cancel, X/Y/Z: axis (again: other orientation, free), type a value";
 }
 
 }  // namespace cd::editor

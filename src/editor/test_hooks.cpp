@@ -74,6 +74,10 @@ void App::write_state_file() {
   j["gizmo_mode"] = int(gizmo_.mode);
   j["ortho"] = camera_.ortho;
   j["modal"] = int(modal_.kind);
+  if (modal_.active()) {
+    j["modal_axis"] = modal_.axis;
+    j["modal_axis_local"] = modal_.axis_local;
+  }
   j["fields"] = {{"rotate", {ui_.rotate_deg[0], ui_.rotate_deg[1], ui_.rotate_deg[2]}},
                  {"scale", {ui_.scale[0], ui_.scale[1], ui_.scale[2]}}};
   j["browser_open"] = browser_.visible();

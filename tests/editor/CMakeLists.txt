@@ -71,7 +71,7 @@ add_test(NAME editor.outside.VerticesThroughTheCageDrawnAndCounted
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Outside.VerticesThroughTheCageDrawnAndCounted)
 set_tests_properties(editor.outside.VerticesThroughTheCageDrawnAndCounted PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-foreach(name LocalAxesFollowTheNormalPlanesOffTheArrows PivotBoundingBoxCentreAndCursor)
+foreach(name LocalAxesFollowTheNormalPlanesOffTheArrows PivotBoundingBoxCentreAndCursor AxisLocksFollowTheLocalAxes)
   add_test(NAME editor.gizmo.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Gizmo.${name})

@@ -84,6 +84,25 @@ std::vector<int> by_isolation(const json& s) {
   return out;
 }
 
+// The most isolated cage vertex on screen (state s) whose area-weighted
+// normal (the sum of (b - a) x (c - a) over its faces, normalised, into n)
+// is no world axis (no component above 0.95); -1 when there is none.
+int vertex_off_the_axes(const json& s, const cd::Control& cage, Eigen::Vector3d& n) {
+  for (int cand : by_isolation(s)) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int f = 0; f < cage.faces.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        if (cage.faces(f, k) == cand) {
+          const Eigen::Vector3d a = cage.points.row(cage.faces(f, 0)), b = cage.points.row(cage.faces(f, 1)),
+                                c = cage.points.row(cage.faces(f, 2));
+          sum += (b - a).cross(c - a);
+        }
+    n = sum.normalized();
+    if (n.cwiseAbs().maxCoeff() <= 0.95) return cand;
+  }
+  return -1;
+}
+
 void click_at(Editor& ed, const json& s, double x, double y, const char* button_args) {
   auto [sx, sy] = ed.screen(s, x, y);
   move_to(sx, sy);
@@ -103,23 +122,8 @@ TEST(Gizmo, LocalAxesFollowTheNormalPlanesOffTheArrows) {
   EXPECT_GT(planes_clear_of_arrows(click_control_point(ed, s0, isolated_point(s0))), 0);
 
   // pick a vertex whose normal is no world axis and whose normal arrow shows
-  const auto order = by_isolation(s0);
-  int i = -1;
   Eigen::Vector3d n;
-  for (int cand : order) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int f = 0; f < cage.faces.rows(); ++f)
-      for (int k = 0; k < 3; ++k)
-        if (cage.faces(f, k) == cand) {
-          const Eigen::Vector3d a = cage.points.row(cage.faces(f, 0)), b = cage.points.row(cage.faces(f, 1)),
-                                c = cage.points.row(cage.faces(f, 2));
-          sum += (b - a).cross(c - a);
-        }
-    n = sum.normalized();
-    if (n.cwiseAbs().maxCoeff() > 0.95) continue;
-    i = cand;
-    break;
-  }
+  const int i = vertex_off_the_axes(s0, cage, n);
   ASSERT_GE(i, 0);
   json s1 = click_control_point(ed, s0, i);
   xdo("key l");
@@ -244,5 +248,68 @@ TEST(Gizmo, PivotBoundingBoxCentreAndCursor) {
     EXPECT_NEAR(q.y(), p.x(), 1e-9 * diag);
     EXPECT_NEAR(q.z(), p.z(), 1e-9 * diag);
   }
+  fs::remove_all(dir);
+}
+
+// G with X/Y/Z in local axes, as Blender has it: the first press locks to the
+// gizmo's (local) axis, the second to the world's, the third frees it. A
+// typed G Z 0.3 moves a vertex whose normal is no world axis by 0.3 along
+// that normal (the test's own sum over the cage's faces; a world z lock would
+// be off by at least 0.3 |n - e_z|), G X 0.3 along local x (the world axis
+// least along n, made orthogonal to it), G Z Z 0.3 along world z.
+TEST(Gizmo, AxisLocksFollowTheLocalAxes) {
+  const fs::path dir = window_workdir("cagedeform_gizmo", "modal_local");
+  const cd::Mesh mesh = cd::read_mesh(kMesh);
+  const cd::Control cage = cd::make_ellipsoid_cage(mesh.V, 10, 6, 0.05);
+  cd::write_points_obj((dir / "cage.obj").string(), cage.points, &cage.faces);
+  Editor ed(dir, {kMesh, (dir / "cage.obj").string()});
+  json s0 = settled_default_scene(ed);
+  Eigen::Vector3d n;
+  const int i = vertex_off_the_axes(s0, cage, n);
+  ASSERT_GE(i, 0);
+  int least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d x_local = (Eigen::Vector3d::Unit(least) - n(least) * n).normalized();
+  ASSERT_GT((n - Eigen::Vector3d::UnitZ()).norm(), 0.3) << "a world z lock would move elsewhere";
+
+  json s1 = click_control_point(ed, s0, i);
+  xdo("key l");
+  s1 = ed.wait_for([](const json& s) { return s["gizmo_options"]["local"].get<bool>(); }, 10s, "local axes");
+  const auto before = vec(s1["control"]["points"]);
+  const int nv = int(before.size() / 3);
+  // Types keys, waits for the edit, returns vertex i's move and undoes it.
+  auto typed_move = [&](std::initializer_list<const char*> keys, const char* what) {
+    for (const char* k : keys) xdo(std::string("key ") + k);
+    const json s = ed.wait_for([](const json& j) { return j.value("undo_steps", 0) == 1; }, 10s, what);
+    const auto after = vec(s["control"]["points"]);
+    for (int v = 0; v < nv; ++v) {
+      if (v != i) {
+        EXPECT_EQ(point(after, v), point(before, v)) << what;
+      }
+    }
+    xdo("key ctrl+z");
+    ed.wait_for([](const json& j) { return j.value("undo_steps", 1) == 0; }, 10s, "undo");
+    return Eigen::Vector3d(point(after, i) - point(before, i));
+  };
+  const Eigen::Vector3d dz = typed_move({"g", "z", "0", "period", "3", "Return"}, "G Z 0.3 (local)");
+  EXPECT_LT((dz - 0.3 * n).norm(), 1e-9) << "moved " << dz.transpose() << ", the normal is " << n.transpose();
+  const Eigen::Vector3d dx = typed_move({"g", "x", "0", "period", "3", "Return"}, "G X 0.3 (local)");
+  EXPECT_LT((dx - 0.3 * x_local).norm(), 1e-9) << "moved " << dx.transpose();
+  const Eigen::Vector3d dw = typed_move({"g", "z", "z", "0", "period", "3", "Return"}, "G Z Z 0.3 (world)");
+  EXPECT_LT((dw - 0.3 * Eigen::Vector3d::UnitZ()).norm(), 1e-12) << "moved " << dw.transpose();
+
+  // the lock as the state file shows it while G runs: local, world, free
+  xdo("key g");
+  ed.wait_for([](const json& s) { return s.value("modal", 0) == 1; }, 10s, "G");
+  const std::pair<int, bool> expect[] = {{2, true}, {2, false}, {-1, false}};
+  for (const auto& [axis, local] : expect) {
+    xdo("key z");
+    ed.wait_for([&, axis = axis, local = local](const json& s) {
+      return s.value("modal_axis", -9) == axis && s.value("modal_axis_local", !local) == local;
+    }, 10s, "Z pressed again");
+  }
+  xdo("key Escape");
+  const json s2 = ed.wait_for([](const json& s) { return s.value("modal", 1) == 0; }, 10s, "cancelled");
+  EXPECT_EQ(vec(s2["control"]["points"]), before);
   fs::remove_all(dir);
 }
