@@ -71,6 +71,21 @@ void attrib(GLuint vao, GLuint buffer, GLuint location, int components) {
   glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
 }
 
+// Replaces the contents of pos_buffer with xyz (3 floats a vertex) and, when
+// colour_buffer is not 0, those of colour_buffer with rgba (4 floats a
+// vertex), for drawing that changes now and then; returns the vertex count.
+// Needs the renderer's GL context current.
+GLsizei upload(GLuint pos_buffer, GLuint colour_buffer, const std::vector<float>& xyz, const std::vector<float>& rgba) {
+  glBindBuffer(GL_ARRAY_BUFFER, pos_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
+  if (colour_buffer != 0) {
+    glBindBuffer(GL_ARRAY_BUFFER, colour_buffer);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
+                 GL_DYNAMIC_DRAW);
+  }
+  return static_cast<GLsizei>(xyz.size() / 3);
+}
+
 }  // namespace
 
 Renderer::~Renderer() {
@@ -210,42 +225,18 @@ void Renderer::clear_control() {
   ctl_face_count_ = 0;
 }
 
-void Renderer::set_ghost_lines(const std::vector<float>& xyz) {
-  glBindBuffer(GL_ARRAY_BUFFER, gh_pos_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
-  gh_count_ = static_cast<GLsizei>(xyz.size() / 3);
-}
+void Renderer::set_ghost_lines(const std::vector<float>& xyz) { gh_count_ = upload(gh_pos_, 0, xyz, {}); }
 
-void Renderer::set_local_lines(const std::vector<float>& xyz) {
-  glBindBuffer(GL_ARRAY_BUFFER, lc_pos_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
-  lc_count_ = static_cast<GLsizei>(xyz.size() / 3);
-}
+void Renderer::set_local_lines(const std::vector<float>& xyz) { lc_count_ = upload(lc_pos_, 0, xyz, {}); }
 
-void Renderer::set_marker_points(const std::vector<float>& xyz) {
-  glBindBuffer(GL_ARRAY_BUFFER, mk_pos_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(), GL_DYNAMIC_DRAW);
-  mk_count_ = static_cast<GLsizei>(xyz.size() / 3);
-}
+void Renderer::set_marker_points(const std::vector<float>& xyz) { mk_count_ = upload(mk_pos_, 0, xyz, {}); }
 
 void Renderer::set_overlay_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba) {
-  glBindBuffer(GL_ARRAY_BUFFER, ov_pos_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(),
-               GL_DYNAMIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, ov_col_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
-               GL_DYNAMIC_DRAW);
-  ov_count_ = static_cast<GLsizei>(xyz.size() / 3);
+  ov_count_ = upload(ov_pos_, ov_col_, xyz, rgba);
 }
 
 void Renderer::set_solid_triangles(const std::vector<float>& xyz, const std::vector<float>& rgba) {
-  glBindBuffer(GL_ARRAY_BUFFER, so_pos_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(),
-               GL_DYNAMIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, so_col_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(),
-               GL_DYNAMIC_DRAW);
-  so_count_ = static_cast<GLsizei>(xyz.size() / 3);
+  so_count_ = upload(so_pos_, so_col_, xyz, rgba);
 }
 
 void Renderer::ensure_target(int w, int h) {
