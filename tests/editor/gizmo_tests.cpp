@@ -257,11 +257,23 @@ TEST(Gizmo, PivotBoundingBoxCentreAndCursor) {
 // that normal (the test's own sum over the cage's faces; a world z lock would
 // be off by at least 0.3 |n - e_z|), G X 0.3 along local x (the world axis
 // least along n, made orthogonal to it), G Z Z 0.3 along world z.
+namespace {
+void check_axis_locks(const fs::path& dir, const cd::Control& cage);
+}
+
 TEST(Gizmo, AxisLocksFollowTheLocalAxes) {
   const fs::path dir = window_workdir("cagedeform_gizmo", "modal_local");
   const cd::Mesh mesh = cd::read_mesh(kMesh);
   const cd::Control cage = cd::make_ellipsoid_cage(mesh.V, 10, 6, 0.05);
   cd::write_points_obj((dir / "cage.obj").string(), cage.points, &cage.faces);
+  check_axis_locks(dir, cage);
+  fs::remove_all(dir);  // the editor has quit: it writes no state file meanwhile
+}
+
+// The body of AxisLocksFollowTheLocalAxes: the editor on kMesh and cage (in
+// dir) runs until it returns.
+namespace {
+void check_axis_locks(const fs::path& dir, const cd::Control& cage) {
   Editor ed(dir, {kMesh, (dir / "cage.obj").string()});
   json s0 = settled_default_scene(ed);
   Eigen::Vector3d n;
@@ -311,5 +323,5 @@ TEST(Gizmo, AxisLocksFollowTheLocalAxes) {
   xdo("key Escape");
   const json s2 = ed.wait_for([](const json& s) { return s.value("modal", 1) == 0; }, 10s, "cancelled");
   EXPECT_EQ(vec(s2["control"]["points"]), before);
-  fs::remove_all(dir);
 }
+}  // namespace
