@@ -23,12 +23,14 @@
 #include "core/keyframes.hpp"
 #include "core/selection_tools.hpp"
 #include "core/session.hpp"
+#include "editor/bind_service.hpp"
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
+#include "editor/history.hpp"
 #include "editor/mesh_normals.hpp"
 #include "editor/modal_transform.hpp"
 #include "editor/levels.hpp"
@@ -50,38 +52,11 @@ struct ModeInfo {
 const std::vector<ModeInfo>& modes();
 const ModeInfo& mode_info(Mode m);
 
-// Mesh: vector-field strokes; Keys: the timeline; Parent: the coarse cage; Rest: the fine cage's rest shape;
-// Local: a local cage (Edit::version names it)
-enum class Which { Cage = 0, Lattice = 1, Mesh = 2, Keys = 3, Parent = 4, Rest = 5, Local = 6 };
-
-struct Edit {
-  Which which;
-  std::uint64_t version;  // Cage/Lattice: the control's version; Mesh: Scene::vf_base_serial
-  MatrixX3d before, after;
-  std::string label;
-  // Mesh edits: the recorded strokes before and after (replayed when the
-  // base under them changed since, so undo still gives the right positions).
-  std::shared_ptr<const std::vector<VfStroke>> strokes_before, strokes_after;
-  // Keys edits: the keyframe track before and after.
-  std::shared_ptr<const KeyframeTrack> track_before, track_after;
-  std::size_t bytes() const;  // what it holds in memory, roughly (for the history's cap)
-  // Rest edits: before/after are the rest points, version names their
-  // RestExtra in LevelsUi::rest_extras (bindings and drawn points).
-};
-// The undo history's one cap: the oldest edits go once the history holds more.
-inline constexpr std::size_t kHistoryBytes = std::size_t(512) << 20;
-
 struct Scene {
   std::shared_ptr<const Mesh> mesh;
   ControlState cage, lattice;
-  // The binding in use and what it was computed for.
-  std::shared_ptr<const Binding> binding;
-  Which binding_which = Which::Cage;
-  std::uint64_t binding_version = 0;
-  int binding_grid = 0;  // harmonic: the grid it was bound on (0: another method)
   RenderOrigin origin;          // what the drawing is relative to (the rest mesh's box centre)
   MatrixX3f deformed, normals;  // #V by 3, what is drawn: deformed is relative to origin
-  double last_bind_seconds = 0.0;
   std::string mesh_name;
   // Vector-field strokes are layered on top of the cage or lattice deformation,
   // as a session replays them: vf_positions = the strokes applied in order to
@@ -326,7 +301,8 @@ class App {
   bool has_editable_control() const;
   glm::dvec3 selection_centre() const;  // the selected points' mean
   // the gizmo's orientation and pivot (gizmo_options.cpp)
-  glm::dmat3 gizmo_frame() const;  // world axes, or the selection's: z its mean area-weighted normal
+  glm::dmat3 gizmo_frame() const;  // world axes, or (local axes on) selection_frame()
+  glm::dmat3 selection_frame() const;  // the selection's axes: z its mean area-weighted normal (else world)
   glm::dvec3 pivot_point() const;  // what rotate and scale turn about
   bool gizmo_shortcut(const KeyEvent& k);  // L: local/world axes; period: the next pivot
   bool place_cursor(glm::dvec2 mouse);     // the 3D cursor where the mouse ray hits the mesh
@@ -336,7 +312,7 @@ class App {
   void selection_changed();
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
   void push_edit(const MatrixX3d& before, std::string label);
-  void push_history(Edit e);  // onto the undo history (redo cleared, the cap kept)
+  void push_history(Edit e);  // history_.push, and the state file is rewritten
   void undo();
   void redo();
   void frame_selection(bool all);
@@ -377,8 +353,8 @@ class App {
   void ls_upload();
   bool ls_shown() const;
   void ls_draw_panel();
-  std::deque<Edit> undo_, redo_;
-  Task<Binding> binder_;
+  History history_;
+  BindService bind_;  // the binding in use (what it was computed for) and the bind job
   // The vector-field strokes replayed on top of a cage or lattice deformation
   // (modes 1-4), off the UI thread; tag = layer_gen_ when started.
   Task<MatrixX3d> layer_task_;
@@ -401,12 +377,6 @@ class App {
   void poll_layering();
   Task<LoadedScene> loader_;
   std::string loader_label_;
-  // what the running bind job was asked for
-  Which bind_which_ = Which::Cage;
-  std::uint64_t bind_version_ = 0;
-  int bind_grid_ = 0;
-  std::string bind_method_;
-  std::string last_bind_error_;
   std::vector<KeyEvent> keys_;
   struct DeferredRelease {
     int key, scancode, mods;

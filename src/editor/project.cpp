@@ -87,7 +87,7 @@ void App::workflow_frame() {
   report_mirror_pairs();
   // a session saved in vector-field mode: its strokes go on the under mode's
   // deformation, so the mode is entered once that binding is there (or failed)
-  if (pending_vf_entry_ && !pending_session_ && !loader_.running() && !binder_.running()) {
+  if (pending_vf_entry_ && !pending_session_ && !loader_.running() && !bind_.running()) {
     pending_vf_entry_ = false;
     const bool was_dirty = wf_.dirty;
     set_mode(Mode::VectorField);
@@ -367,9 +367,9 @@ App::DocSnapshot App::take_snapshot() const {
   s.grid = ui_.grid;
   s.basis = ui_.basis;
   s.keys = int(track_.keys().size());
-  s.undo = undo_.size();
-  s.redo = redo_.size();
-  s.undo_back = undo_.empty() ? nullptr : static_cast<const void*>(undo_.back().after.data());
+  s.undo = history_.undo_size();
+  s.redo = history_.redo_size();
+  s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
   s.track_edits = track_edits_;
   for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
   return s;

@@ -18,8 +18,8 @@ bool same(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() 
 
 // Pushes the rest edit from before to after (rest points) with its extra,
 // dropping the extras no recorded edit names any more.
-void push_rest_edit(std::deque<Edit>& undo, std::deque<Edit>& redo, LevelsUi& lv, MatrixX3d before, MatrixX3d after,
-                    std::string label, RestExtra extra) {
+void push_rest_edit(History& history, LevelsUi& lv, MatrixX3d before, MatrixX3d after, std::string label,
+                    RestExtra extra) {
   Edit e;
   e.which = Which::Rest;
   e.version = ++lv.rest_serial;
@@ -27,10 +27,9 @@ void push_rest_edit(std::deque<Edit>& undo, std::deque<Edit>& redo, LevelsUi& lv
   e.after = std::move(after);
   e.label = std::move(label);
   lv.rest_extras[e.version] = std::move(extra);
-  undo.push_back(std::move(e));
-  redo.clear();
+  history.push(std::move(e));
   std::erase_if(lv.rest_extras, [&](const auto& kv) {
-    for (const Edit& x : undo)
+    for (const Edit& x : history.undo_edits())
       if (x.which == Which::Rest && x.version == kv.first) return false;
     return true;
   });
@@ -47,9 +46,7 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   if (followed) lv_.fine_version = c.version;  // the coarse displacement in the drawn points stays
   lv_.rest_edited = true;
   if (binding && binding->num_controls == c.size() && same(binding->rest.points, points)) {
-    scene_.binding = std::move(binding);
-    scene_.binding_which = Which::Cage;
-    scene_.binding_version = c.version;
+    bind_.adopt(std::move(binding), Which::Cage, c.version);
   } else {
     request_bind();
   }
@@ -77,7 +74,7 @@ void App::rest_mode_frame() {
       lv_.rest_pending = true;
       lv_.rest_before = c.rest->points;
       lv_.posed_before = lv_.rest_seen;
-      lv_.binding_before = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+      lv_.binding_before = binding_fits(c, Which::Cage) ? bind_.binding() : nullptr;
     }
     const MatrixX3d delta = c.posed - lv_.rest_seen;
     lv_.rest_seen = c.posed;
@@ -86,9 +83,9 @@ void App::rest_mode_frame() {
   if (lv_.rest_pending && ui_.drag == UiState::Drag::None) {
     lv_.rest_pending = false;
     // the gizmo recorded the drag as a pose edit: the rest edit replaces it
-    if (!undo_.empty() && undo_.back().which == Which::Cage) undo_.pop_back();
+    if (history_.can_undo() && history_.undo_back()->which == Which::Cage) history_.pop_undo_back();
     if (same(lv_.rest_before, c.rest->points)) return;  // cancelled
-    push_rest_edit(undo_, redo_, lv_, lv_.rest_before, c.rest->points, "rest edit",
+    push_rest_edit(history_, lv_, lv_.rest_before, c.rest->points, "rest edit",
                    {lv_.binding_before, nullptr, lv_.posed_before, c.posed});
     state_dirty_ = true;
   }
@@ -100,7 +97,7 @@ bool App::rest_undo(Edit& e, bool redo) {
   const auto it = lv_.rest_extras.find(e.version);
   if (!c.valid() || it == lv_.rest_extras.end() || !same(c.rest->points, redo ? e.before : e.after)) return false;
   RestExtra& x = it->second;
-  const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? scene_.binding : nullptr;
+  const std::shared_ptr<const Binding> now = binding_fits(c, Which::Cage) ? bind_.binding() : nullptr;
   if (redo) {
     if (now) x.binding_before = now;
     set_fine_rest(e.after, x.binding_after);
@@ -127,9 +124,9 @@ void App::apply_pose_as_rest_action() {
     return;
   }
   const MatrixX3d before = c.rest->points;
-  RestExtra extra{binding_fits(c, Which::Cage) ? scene_.binding : nullptr, nullptr, c.posed, c.posed};
+  RestExtra extra{binding_fits(c, Which::Cage) ? bind_.binding() : nullptr, nullptr, c.posed, c.posed};
   set_fine_rest(rest, nullptr);
-  push_rest_edit(undo_, redo_, lv_, before, rest, "apply pose as rest", std::move(extra));
+  push_rest_edit(history_, lv_, before, rest, "apply pose as rest", std::move(extra));
   lv_.rest_seen = c.posed;
   notify("The pose is the cage's rest shape now; the mesh is rebound to it.");
 }

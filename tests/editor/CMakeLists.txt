@@ -1,6 +1,12 @@
 # Editor tests: the real `cagedeform` binary under Xvfb, driven with xdotool
 # as a person would (mouse moves, clicks, drags, key presses). The test program
 # starts the editor, watches its --state-file snapshots and its output files.
+
+# The editor's model without GL (history): plain unit tests.
+add_executable(editor_model_tests history_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/history.cpp)
+target_include_directories(editor_model_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(editor_model_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(editor_model_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)
 find_program(XVFB_RUN xvfb-run)
 find_program(XDOTOOL xdotool)
 if(NOT XVFB_RUN OR NOT XDOTOOL)
@@ -65,7 +71,7 @@ add_test(NAME editor.outside.VerticesThroughTheCageDrawnAndCounted
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Outside.VerticesThroughTheCageDrawnAndCounted)
 set_tests_properties(editor.outside.VerticesThroughTheCageDrawnAndCounted PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-foreach(name LocalAxesFollowTheNormalPlanesOffTheArrows PivotBoundingBoxCentreAndCursor)
+foreach(name LocalAxesFollowTheNormalPlanesOffTheArrows PivotBoundingBoxCentreAndCursor AxisLocksFollowTheLocalAxes)
   add_test(NAME editor.gizmo.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Gizmo.${name})
