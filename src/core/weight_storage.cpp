@@ -48,6 +48,7 @@ void keep(MatrixXfR&& m) {
 
 MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
   MatrixXfR m;
+  std::deque<MatrixXfR> stale;  // freed outside the lock
   {
     std::lock_guard<std::mutex> lock(pool_mutex());
     auto& p = pool();
@@ -57,6 +58,7 @@ MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
         p.erase(std::next(it).base());
         break;
       }
+    if (m.size() == 0) stale.swap(p);
   }
   if (m.size() == rows * cols && rows * cols > 0) {
     m.resize(rows, cols);  // same number of entries: Eigen keeps the buffer

@@ -14,7 +14,8 @@ namespace cd {
 
 // A rows by cols matrix, uninitialised: a kept one with rows * cols entries
 // if there is one (reshaped, not reallocated), else a new huge-page-advised
-// allocation.
+// allocation, and then every kept matrix is freed (the shapes changed: a new
+// mesh or cage).
 MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
 
 // Keeps b's dense and psi matrices for later takes (at most two matrices and

@@ -2,7 +2,25 @@
 
 #include <omp.h>
 
+#include "core/weight_storage.hpp"
+
 namespace cd::editor {
+
+namespace {
+
+// b, shared as const; when the last reference to it goes (the binding a
+// later bind replaced, no longer drawn or replayed anywhere), its weight
+// matrices go to the weight storage, so the next bind of the same size
+// writes into memory already mapped.
+std::shared_ptr<const Binding> recycled_when_released(std::shared_ptr<Binding> b) {
+  Binding* raw = b.get();
+  return std::shared_ptr<const Binding>(raw, [owner = std::move(b)](const Binding*) mutable {
+    if (owner && owner.use_count() == 1) give_back_weights(std::move(*owner));
+    owner.reset();
+  });
+}
+
+}  // namespace
 
 void BindService::start(const Deformer* d, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Control> rest,
                         const BindOptions& opt, BindKey key) {
@@ -19,7 +37,7 @@ std::optional<TaskResult<Binding>> BindService::poll() {
   auto r = task_.poll();
   if (!r) return r;
   if (r->value) {
-    binding_ = std::shared_ptr<const Binding>(r->value);
+    binding_ = recycled_when_released(r->value);
     key_ = asked_;
     seconds_ = r->seconds;
   } else {

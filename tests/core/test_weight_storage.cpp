@@ -25,12 +25,16 @@ TEST(WeightStorage, GivenBackStorageReturnsForTheSameEntryCountOnly) {
   cd::give_back_weights(std::move(b));
   EXPECT_EQ(b.dense.size(), 0);
   EXPECT_EQ(cd::kept_weight_bytes(), sizeof(float) * 300 * 40);
-  const MatrixXfR other = cd::take_weight_matrix(301, 40);  // another count: fresh
-  EXPECT_NE(other.data(), kept);
-  const MatrixXfR same = cd::take_weight_matrix(40, 300);  // the same count, reshaped
+  MatrixXfR same = cd::take_weight_matrix(40, 300);  // the same count, reshaped
   EXPECT_EQ(same.data(), kept);
   EXPECT_EQ(same.rows(), 40);
   EXPECT_EQ(cd::kept_weight_bytes(), 0u);
+  Binding back;
+  back.dense = std::move(same);
+  cd::give_back_weights(std::move(back));
+  const MatrixXfR other = cd::take_weight_matrix(301, 40);  // another count: fresh,
+  EXPECT_NE(other.data(), kept);
+  EXPECT_EQ(cd::kept_weight_bytes(), 0u);  // and what was kept is freed
 }
 
 TEST(WeightStorage, KeepsTheTwoNewestMatrices) {
@@ -38,7 +42,7 @@ TEST(WeightStorage, KeepsTheTwoNewestMatrices) {
   const float* data[3];
   for (int k = 0; k < 3; ++k) {
     Binding b;
-    b.dense = cd::take_weight_matrix(100 + k, 10);
+    b.dense = MatrixXfR(100 + k, 10);
     data[k] = b.dense.data();
     cd::give_back_weights(std::move(b));
   }
