@@ -205,7 +205,7 @@ class BiharmonicDeformer final : public Deformer {
   // the cage's affine fit) minus the rest unit normals.
   MatrixX3d normal_terms(const Binding& b, const Control& posed) const override {
     const MatrixX3d rest = unit_face_normals(b.rest.points, b.rest.faces);
-    if (exact_) return affine_face_normals(b.rest.points, posed.points, b.rest.faces) - rest;
+    if (exact_) return affine_face_normal_change(b.rest.points, posed.points, b.rest.faces);
     return unit_face_normals(posed.points, b.rest.faces) - rest;
   }
 
@@ -277,16 +277,16 @@ MatrixX3d unit_face_normals(const MatrixX3d& V, const MatrixX3i& F) {
   return N;
 }
 
-MatrixX3d affine_face_normals(const MatrixX3d& rest, const MatrixX3d& posed, const MatrixX3i& F) {
+MatrixX3d affine_face_normal_change(const MatrixX3d& rest, const MatrixX3d& posed, const MatrixX3i& F) {
   const Eigen::RowVector3d mr = rest.colwise().mean(), mp = posed.colwise().mean();
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero(), K = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero(), D = Eigen::Matrix3d::Zero();
   for (int v = 0; v < rest.rows(); ++v) {
     const V3 r = (rest.row(v) - mr).transpose(), p = (posed.row(v) - mp).transpose();
     G += r * r.transpose();
-    K += p * r.transpose();
+    D += (p - r) * r.transpose();
   }
-  const Eigen::Matrix3d A = K * G.inverse();  // argmin sum |A r_v - p_v|^2
-  return unit_face_normals(rest, F) * A.transpose();
+  // A - I = (K - G) G^-1 with K = sum p r^T: D is exactly zero at rest.
+  return unit_face_normals(rest, F) * (D * G.inverse()).transpose();
 }
 
 std::unique_ptr<Deformer> make_biharmonic_deformer() {

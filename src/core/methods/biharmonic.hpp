@@ -55,8 +55,11 @@ BiharmonicCoordinates biharmonic_coordinates(const MatrixX3d& X, const MatrixX3d
 
 // The unit normals of the faces F of cage V (#T by 3).
 MatrixX3d unit_face_normals(const MatrixX3d& V, const MatrixX3i& F);
-// The rest unit normals moved by the linear part A of the least-squares
-// affine map taking rest to posed (A n_t, #T by 3).
-MatrixX3d affine_face_normals(const MatrixX3d& rest, const MatrixX3d& posed, const MatrixX3i& F);
+// How the rest unit normals N move under the linear part A of the
+// least-squares affine map taking rest to posed: N (A - I)^T, formed with
+// A - I = (sum_v (p_v - r_v) r_v^T) G^-1 (r, p centred, G = sum_v r_v r_v^T),
+// so it is exactly zero when posed equals rest, whatever the compiler's
+// rounding (#T by 3).
+MatrixX3d affine_face_normal_change(const MatrixX3d& rest, const MatrixX3d& posed, const MatrixX3i& F);
 
 }  // namespace cd
