@@ -21,4 +21,19 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
+void populate_pages(void* data, std::size_t bytes) {
+  advise_huge_pages(data, bytes);
+#if defined(__linux__)
+#ifndef MADV_POPULATE_WRITE
+#define MADV_POPULATE_WRITE 23
+#endif
+  constexpr std::uintptr_t kPage = 4096;
+  const auto begin = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t first = begin & ~(kPage - 1);
+  const std::uintptr_t last = (begin + bytes + kPage - 1) & ~(kPage - 1);
+  if (data && bytes >= (std::size_t(64) << 10))
+    madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+#endif
+}
+
 }  // namespace cd

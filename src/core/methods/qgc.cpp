@@ -9,8 +9,8 @@
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
-#include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
+#include "core/methods/binding_store.hpp"
 #include "core/methods/green.hpp"
 #include "core/methods/quad_geometry.hpp"
 
@@ -370,21 +370,13 @@ class QgcDeformer final : public Deformer {
                        std::to_string(nc) + " vertices and " + std::to_string(P.rows()) + " faces",
                    "use a coarser cage or a decimated mesh");
     Binding b;
-    b.dense.resize(nv, nc);
-    b.psi.resize(nv, nn);
-    advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());
-    advise_huge_pages(b.psi.data(), sizeof(float) * b.psi.size());
-    std::vector<char> outside(nv, 0);
+    FloatRowStore rows(b, nv, nc, nn);
     progress.set_stage("computing quad Green coordinates");
     qgc_rows(mesh.V, rest.points, P, QgcOptions{}, options.threads, progress,
              [&](int v, const double* phi, const double* psi, double chi) {
-               outside[v] = chi < 0.5;
-               float* pr = b.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
-               float* qr = b.psi.data() + static_cast<std::ptrdiff_t>(v) * nn;
-               for (int i = 0; i < nc; ++i) pr[i] = static_cast<float>(phi[i]);
-               for (int j = 0; j < nn; ++j) qr[j] = static_cast<float>(psi[j]);
+               rows.store(v, phi, psi, chi < 0.5);
              });
-    for (int v = 0; v < nv; ++v) b.outside += outside[v];
+    b.outside = rows.outside_count();
     return b;
   }
 };
