@@ -9,8 +9,10 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
 #include "core/lattice.hpp"
+#include "core/methods/binding_store.hpp"
 
 namespace cd {
 
@@ -74,6 +76,7 @@ class FfdDeformer final : public Deformer {
       throw InvalidInput("the lattice has " + std::to_string(rest.num_points()) +
                          " points but its dimensions need " + std::to_string(nc) + ".");
     Binding b;
+    prepare_rest_vertices(b, nv);
     progress.set_stage("computing FFD weights");
     progress.set(0.0);
 
@@ -85,16 +88,39 @@ class FfdDeformer final : public Deformer {
                           std::to_string(static_cast<long long>(bytes / 1e6)) +
                           " MB, more than this machine allows; use fewer cells or --basis "
                           "bspline.");
-      b.dense.setZero(nv, nc);
     }
-    std::vector<int> counts(nv, 0);
-    const int slots = basis == FfdBasis::BSpline ? 64 : 0;
-    std::vector<int> cols(static_cast<size_t>(nv) * slots);
-    std::vector<float> vals(static_cast<size_t>(nv) * slots);
-    std::atomic<int> outside{0}, done{0};
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const int chunk = 4096;
     const int nchunks = (nv + chunk - 1) / chunk;
-#pragma omp parallel num_threads(options.threads > 0 ? options.threads : omp_get_max_threads())
+    std::vector<char> inside(nv);  // the point lies in the lattice's box
+    // CSR row starts (B-spline): a counting pass over the 1-D supports, so
+    // the threads write each row straight into its final place.
+    Eigen::SparseMatrix<float, Eigen::RowMajor>& S = b.sparse;
+    std::vector<int> start(basis == FfdBasis::BSpline ? nv + 1 : 0, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < nv; ++v) {
+      Eigen::Vector3d t;
+      inside[v] = local_coords(spec, mesh.V.row(v).transpose(), t);
+      if (basis == FfdBasis::BSpline && inside[v]) {
+        int idx[kMaxCells1d], n = 1;
+        double w[kMaxCells1d];
+        for (int a = 0; a < 3; ++a) n *= ffd_basis_1d(basis, spec.dims[a], t[a], idx, w);
+        start[v + 1] = n;
+      }
+    }
+    if (basis == FfdBasis::Bernstein) {
+      b.dense.resize(nv, nc);
+      populate_pages(b.dense.data(), sizeof(float) * b.dense.size());
+    } else {
+      for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
+      S.resize(nv, nc);
+      S.resizeNonZeros(start[nv]);
+      populate_pages(S.innerIndexPtr(), sizeof(int) * start[nv]);
+      populate_pages(S.valuePtr(), sizeof(float) * start[nv]);
+      std::copy(start.begin(), start.end(), S.outerIndexPtr());
+    }
+    std::atomic<int> done{0};
+#pragma omp parallel num_threads(threads)
     {
       std::vector<int> bcol(static_cast<size_t>(nc));
       std::vector<double> bval(static_cast<size_t>(nc));
@@ -103,19 +129,26 @@ class FfdDeformer final : public Deformer {
         if (progress.cancelled()) continue;
         for (int v = ch * chunk; v < std::min(nv, (ch + 1) * chunk); ++v) {
           Eigen::Vector3d t;
-          if (!local_coords(spec, mesh.V.row(v).transpose(), t)) {
-            outside.fetch_add(1, std::memory_order_relaxed);
-            continue;
-          }
-          const int n = point_weights(spec, basis, t, bcol.data(), bval.data());
+          local_coords(spec, mesh.V.row(v).transpose(), t);
           if (basis == FfdBasis::Bernstein) {
+            // Every weight of an inside row is written (the Bernstein
+            // support is the whole lattice); an outside row is zero.
             float* row = b.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
+            if (!inside[v]) {
+              std::fill(row, row + nc, 0.f);
+              continue;
+            }
+            const int n = point_weights(spec, basis, t, bcol.data(), bval.data());
             for (int q = 0; q < n; ++q) row[bcol[q]] = static_cast<float>(bval[q]);
-          } else {
-            counts[v] = n;
+          } else if (inside[v]) {
+            // The columns of one row are distinct and increasing (tensor
+            // product of increasing 1-D indices, x fastest).
+            const int n = point_weights(spec, basis, t, bcol.data(), bval.data());
+            int* col = S.innerIndexPtr() + start[v];
+            float* val = S.valuePtr() + start[v];
             for (int q = 0; q < n; ++q) {
-              cols[static_cast<size_t>(v) * 64 + q] = bcol[q];
-              vals[static_cast<size_t>(v) * 64 + q] = static_cast<float>(bval[q]);
+              col[q] = bcol[q];
+              val[q] = static_cast<float>(bval[q]);
             }
           }
         }
@@ -123,19 +156,7 @@ class FfdDeformer final : public Deformer {
       }
     }
     progress.check();
-    if (basis == FfdBasis::BSpline) {
-      // Compress the fixed 64 slots into a row-major CSR matrix; the columns
-      // of one row are distinct (tensor product of distinct 1-D indices).
-      Eigen::SparseMatrix<float, Eigen::RowMajor> W(nv, nc);
-      W.reserve(Eigen::VectorXi::Map(counts.data(), nv));
-      for (int v = 0; v < nv; ++v)
-        for (int q = 0; q < counts[v]; ++q)
-          W.insert(v, cols[static_cast<size_t>(v) * 64 + q]) =
-              vals[static_cast<size_t>(v) * 64 + q];
-      W.makeCompressed();
-      b.sparse = std::move(W);
-    }
-    b.outside = outside.load();
+    b.outside = static_cast<int>(std::count(inside.begin(), inside.end(), 0));
     progress.set(1.0);
     return b;
   }
