@@ -7,10 +7,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
+#include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
+#include "core/methods/binding_store.hpp"
 #include "core/methods/harmonic_grid.hpp"
 #include "core/methods/harmonic_multigrid.hpp"
 
@@ -178,8 +181,8 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
     res.boundary_cells += (k == 0 || rhs[k].e != rhs[k - 1].e);
 
   // ---- per point: the 8 cell centres around it and their trilinear weights.
-  std::vector<std::int64_t> corner_cell(static_cast<size_t>(nx) * 8);
-  std::vector<Ref> corners(static_cast<size_t>(nx) * 8);
+  PopulatedVector<std::int64_t> corner_cell(static_cast<size_t>(nx) * 8);
+  PopulatedVector<Ref> corners(static_cast<size_t>(nx) * 8);
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nx; ++v) {
     const Eigen::Vector3d g = (X.row(v).transpose() - grid.origin) / h - Eigen::Vector3d::Constant(0.5);
@@ -264,7 +267,7 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
     const int i = idx[corner_cell[s]];
     corners[s].ref = corners[s].w > 0.f ? (i == -1 ? -1 : i) : -1;
   }
-  std::vector<std::int64_t>().swap(corner_cell);
+  PopulatedVector<std::int64_t>().swap(corner_cell);
   std::vector<int>().swap(idx);
   std::vector<std::uint8_t>().swap(flags);
   progress.check();
@@ -277,7 +280,9 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   progress.set(0.03);
 
   // ---- solve, K right-hand sides at a time.
-  MatrixXfR dense = MatrixXfR::Zero(nx, nc);
+  // Every column of every row is written by its block's interpolation.
+  MatrixXfR dense(nx, nc);
+  populate_pages(dense.data(), sizeof(float) * dense.size());
   const int nblocks = (nc + K - 1) / K;
   std::vector<harmonic_detail::BlockResult> blocks(nblocks);
   std::atomic<int> iterations_done{0};
@@ -287,7 +292,7 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   // then interpolation into dense. Runs either alone with the kernels' own
   // threads, or one block per thread (then the kernels run serially): the
   // latter needs no barrier per kernel, which matters on a busy machine.
-  auto solve_block = [&](int blk, harmonic_detail::Work& w, std::vector<float>& ev) {
+  auto solve_block = [&](int blk, harmonic_detail::Work& w, PopulatedVector<float>& ev) {
     const int col0 = blk * K;
     const int ncols = std::min(K, nc - col0);
     // Boundary value of column r at cut k: the weight of cage vertex
@@ -336,13 +341,13 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   const int outer = std::min(max_threads, nblocks);
   if (outer <= 1) {
     harmonic_detail::Work w(H);
-    std::vector<float> ev(static_cast<size_t>(n_ext) * K);
+    PopulatedVector<float> ev(static_cast<size_t>(n_ext) * K);
     for (int blk = 0; blk < nblocks && !progress.cancelled(); ++blk) solve_block(blk, w, ev);
   } else {
 #pragma omp parallel num_threads(outer)
     {
       harmonic_detail::Work w(H);
-      std::vector<float> ev(static_cast<size_t>(n_ext) * K);
+      PopulatedVector<float> ev(static_cast<size_t>(n_ext) * K);
 #pragma omp for schedule(dynamic, 1)
       for (int blk = 0; blk < nblocks; ++blk)
         if (!progress.cancelled()) solve_block(blk, w, ev);
@@ -373,7 +378,7 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   const Eigen::RowVector3d centroid = CV.colwise().mean();
   const double diagonal = box.diagonal();
   std::vector<int> count(nx + 1, 0);
-  std::vector<double> kept_sum(nx, 0.0);
+  PopulatedVector<double> kept_sum(nx, 0.0);
   long long dropped = 0;
   double max_sum_change = 0, max_change = 0, max_position = 0;
 #pragma omp parallel for schedule(static) reduction(+ : dropped) \
@@ -410,19 +415,42 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   res.prune_max_row_change = max_change;
   res.prune_max_position_error = max_position;
   for (int v = 0; v < nx; ++v) count[v + 1] += count[v];
-  res.W.resize(nx, nc);
-  res.W.resizeNonZeros(count[nx]);
-  std::copy(count.begin(), count.end(), res.W.outerIndexPtr());
-  int* inner = res.W.innerIndexPtr();
-  double* value = res.W.valuePtr();
+  auto kept_weight = [&](int v, int i) { return dense(v, i) >= thr && dense(v, i) > 0.f; };
+  const double density = static_cast<double>(count[nx]) / (static_cast<double>(nx) * nc);
+  if (options.float_result && density > options.dense_above) {
+    res.dense.resize(nx, nc);
+    populate_pages(res.dense.data(), sizeof(float) * res.dense.size());
 #pragma omp parallel for schedule(static)
-  for (int v = 0; v < nx; ++v) {
-    int k = count[v];
-    for (int i = 0; i < nc; ++i)
-      if (dense(v, i) >= thr && dense(v, i) > 0.f) {
-        inner[k] = i;
-        value[k++] = dense(v, i) / kept_sum[v];
+    for (int v = 0; v < nx; ++v) {
+      float* row = res.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
+      for (int i = 0; i < nc; ++i)
+        row[i] = kept_weight(v, i) ? static_cast<float>(dense(v, i) / kept_sum[v]) : 0.f;
+    }
+  } else {
+    // Rows in parallel straight into the CSR arrays (double, or float).
+    auto fill = [&](auto& W) {
+      using Scalar = typename std::decay_t<decltype(W)>::Scalar;
+      W.resize(nx, nc);
+      W.resizeNonZeros(count[nx]);
+      populate_pages(W.innerIndexPtr(), sizeof(int) * count[nx]);
+      populate_pages(W.valuePtr(), sizeof(Scalar) * count[nx]);
+      std::copy(count.begin(), count.end(), W.outerIndexPtr());
+      int* inner = W.innerIndexPtr();
+      Scalar* value = W.valuePtr();
+#pragma omp parallel for schedule(static)
+      for (int v = 0; v < nx; ++v) {
+        int k = count[v];
+        for (int i = 0; i < nc; ++i)
+          if (kept_weight(v, i)) {
+            inner[k] = i;
+            value[k++] = static_cast<Scalar>(dense(v, i) / kept_sum[v]);
+          }
       }
+    };
+    if (options.float_result)
+      fill(res.sparse);
+    else
+      fill(res.W);
   }
   res.outside = harmonic_detail::outside_cage(X, CV, CF, grid);
   res.num_outside = static_cast<int>(std::count(res.outside.begin(), res.outside.end(), 1));
@@ -455,26 +483,20 @@ class HarmonicDeformer final : public Deformer {
     ho.prune_threshold = options.prune_threshold;
     ho.threads = options.threads;
     ho.polygons = rest.polygons;
-    const HarmonicResult hr = harmonic_coordinates(mesh.V, rest.points, rest.faces, ho, progress);
-    const auto t_store = Clock::now();
-    Binding b;
-    b.num_vertices = mesh.num_vertices();
-    b.num_controls = rest.num_points();
     // Sparse pays off for tight cages, where pruning keeps a few dozen
     // weights per vertex; when it keeps more than a quarter (a convex cage
     // keeps nearly all), the dense product streams half the bytes of the
     // sparse one and vectorises, so store dense.
-    const double density = static_cast<double>(hr.W.nonZeros()) /
-                           (static_cast<double>(b.num_vertices) * b.num_controls);
-    if (density > kDenseAbove) {
-      b.dense.setZero(b.num_vertices, b.num_controls);
-      for (int r = 0; r < hr.W.outerSize(); ++r)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(hr.W, r); it; ++it)
-          b.dense(r, it.col()) = static_cast<float>(it.value());
-    } else {
-      b.sparse = hr.W.cast<float>();
-      b.sparse.makeCompressed();
-    }
+    ho.float_result = true;
+    ho.dense_above = kDenseAbove;
+    HarmonicResult hr = harmonic_coordinates(mesh.V, rest.points, rest.faces, ho, progress);
+    const auto t_store = Clock::now();
+    Binding b;
+    prepare_rest_vertices(b, mesh.num_vertices());
+    b.num_vertices = mesh.num_vertices();
+    b.num_controls = rest.num_points();
+    b.dense = std::move(hr.dense);
+    b.sparse = std::move(hr.sparse);
     b.outside = hr.num_outside;
     if (!hr.warning.empty()) b.warnings.push_back(hr.warning);
     b.stats = {{"harmonic_residual", hr.max_relative_residual},

@@ -60,10 +60,18 @@ struct HarmonicOptions {
   MatrixX4i polygons;             // the cage's faces as drawn (Control::polygons, CF their fan
                                   // triangles): quads get bilinear boundary values; empty: CF
   bool keep_raw = false;          // also return the solver's weights before pruning (HarmonicResult::raw)
+  bool float_result = false;      // the pruned weights into HarmonicResult::dense (when more than
+                                  // dense_above of them are kept) or ::sparse, in float, written
+                                  // by the threads straight from the solve; W stays empty
+  double dense_above = 0.25;      // with float_result: the fraction of kept weights above which
+                                  // the result is dense
 };
 
 struct HarmonicResult {
   Eigen::SparseMatrix<double, Eigen::RowMajor> W;  // #X by #C, pruned, rows sum to 1
+                                                   // (empty with float_result)
+  MatrixXfR dense;                                 // with float_result: W in float, or empty
+  Eigen::SparseMatrix<float, Eigen::RowMajor> sparse;  // with float_result: W in float, or empty
   MatrixXfR raw;                 // #X by #C: the interpolated solver weights before pruning
                                  // (only with keep_raw; rows sum to 1 up to the solve)
   std::vector<char> outside;     // #X flags: the point lies outside the cage

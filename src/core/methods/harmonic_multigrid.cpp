@@ -137,9 +137,10 @@ void vcycle(const Hierarchy& H, Work& w, int l, const float* b, float* out, floa
   if (l + 1 == static_cast<int>(H.levels.size())) {
     for (int u = 0; u < L.n; ++u)
       for (int r = 0; r < K; ++r) w.coarse_rhs(u, r) = b[static_cast<size_t>(u) * K + r];
-    const Eigen::MatrixXd sol = H.coarse.solve(w.coarse_rhs);
+    w.coarse_sol = H.coarse.solve(w.coarse_rhs);  // into w's storage, no temporary
     for (int u = 0; u < L.n; ++u)
-      for (int r = 0; r < K; ++r) out[static_cast<size_t>(u) * K + r] = static_cast<float>(sol(u, r));
+      for (int r = 0; r < K; ++r)
+        out[static_cast<size_t>(u) * K + r] = static_cast<float>(w.coarse_sol(u, r));
     return;
   }
   const Level& C = H.levels[l + 1];
@@ -284,6 +285,7 @@ Work::Work(const Hierarchy& H) {
     b[l].assign(m, 0.f), x[l].assign(m, 0.f), t[l].assign(m, 0.f), t2[l].assign(m, 0.f);
   }
   coarse_rhs.resize(H.levels.back().n, K);
+  coarse_sol.resize(H.levels.back().n, K);
   const size_t m0 = static_cast<size_t>(H.levels[0].n + 1) * K;
   for (auto* v : {&xv, &bv, &rv, &zv, &pv, &qv, &t1, &t2v}) v->assign(m0, 0.f);
 }

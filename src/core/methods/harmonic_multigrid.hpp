@@ -13,6 +13,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/huge_pages.hpp"
 #include "core/progress.hpp"
 
 namespace cd::harmonic_detail {
@@ -48,9 +49,9 @@ void build_hierarchy(Level level0, const std::vector<std::int64_t>& cells, Progr
 // One thread's work vectors: (n + 1) * K floats each (the last row a zero
 // ghost), per level below the finest, and the CG vectors of the finest.
 struct Work {
-  std::vector<std::vector<float>> b, x, t, t2;  // per level (unused on level 0)
-  Eigen::MatrixXd coarse_rhs;                   // n_coarse by K
-  std::vector<float> xv, bv, rv, zv, pv, qv, t1, t2v;
+  std::vector<PopulatedVector<float>> b, x, t, t2;  // per level (unused on level 0)
+  Eigen::MatrixXd coarse_rhs, coarse_sol;           // n_coarse by K
+  PopulatedVector<float> xv, bv, rv, zv, pv, qv, t1, t2v;
   explicit Work(const Hierarchy& H);
 };
 // Work vectors of the finest level per thread (for the memory estimate).
