@@ -13,6 +13,7 @@
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
+#include "core/methods/binding_store.hpp"
 #include "core/methods/biharmonic_kernel.hpp"
 
 namespace cd {
@@ -44,6 +45,63 @@ std::vector<V3> sample_barycentrics() {
   for (const Tri& t : tris) g.push_back((t.a + t.b + t.c) / 3.0);
   return g;
 }
+
+// out (rows by n, row-major, stride n) = lhs (rows by n, row-major, stride n)
+// times X (n by n, column-major), rows <= max_rows: Eigen's serial GEMM
+// kernel with packing buffers allocated once, where `out.noalias() = lhs * X`
+// allocates them (about 1 MB) anew on every call, which a cold bind pays in
+// page faults on every chunk of rows.
+class RowsTimesSquare {
+ public:
+  RowsTimesSquare(int max_rows, int n) : n_(n), blocking_(max_rows, n, n, 1, true) {
+    blocking_.allocateAll();
+  }
+  void run(int rows, const double* lhs, const Eigen::MatrixXd& X, double* out) {
+    std::fill(out, out + static_cast<std::ptrdiff_t>(rows) * n_, 0.0);
+    Eigen::internal::general_matrix_matrix_product<Eigen::Index, double, Eigen::RowMajor, false,
+                                                   double, Eigen::ColMajor, false, Eigen::RowMajor,
+                                                   1>::run(rows, n_, n_, lhs, n_, X.data(), n_, out,
+                                                           1, n_, 1.0, blocking_, nullptr);
+  }
+
+ private:
+  int n_;
+  Eigen::internal::gemm_blocking_space<Eigen::RowMajor, double, double, Eigen::Dynamic,
+                                       Eigen::Dynamic, Eigen::Dynamic, 1, false>
+      blocking_;
+};
+
+// Per thread, for blocks A, B (rows by n, row-major, stride n, rows <=
+// max_rows) of the constraint rows: M (n by n, column-major, lower triangle)
+// += A^T A + B^T B and R (n by n, column-major) += A^T B, by the serial
+// kernels Eigen's rankUpdate and product call, with packing buffers
+// allocated once instead of on every call.
+class NormalEquations {
+ public:
+  NormalEquations(int max_rows, int n)
+      : n_(n), tri_(n, n, max_rows, 1, false), gemm_(n, n, max_rows, 1, true) {
+    tri_.allocateAll();
+    gemm_.allocateAll();
+  }
+  void add(int rows, const double* A, const double* B, Eigen::MatrixXd& M, Eigen::MatrixXd& R) {
+    using Tri = Eigen::internal::general_matrix_matrix_triangular_product<
+        Eigen::Index, double, Eigen::ColMajor, false, double, Eigen::RowMajor, false, Eigen::ColMajor,
+        1, Eigen::Lower>;
+    Tri::run(n_, rows, A, n_, A, n_, M.data(), 1, n_, 1.0, tri_);
+    Tri::run(n_, rows, B, n_, B, n_, M.data(), 1, n_, 1.0, tri_);
+    Eigen::internal::general_matrix_matrix_product<Eigen::Index, double, Eigen::ColMajor, false,
+                                                   double, Eigen::RowMajor, false, Eigen::ColMajor,
+                                                   1>::run(n_, n_, rows, A, n_, B, n_, R.data(), 1,
+                                                           n_, 1.0, gemm_, nullptr);
+  }
+
+ private:
+  using Blocking = Eigen::internal::gemm_blocking_space<Eigen::ColMajor, double, double,
+                                                        Eigen::Dynamic, Eigen::Dynamic,
+                                                        Eigen::Dynamic, 1, false>;
+  int n_;
+  Blocking tri_, gemm_;
+};
 
 void check_cage(const Control& rest, std::string_view method) {
   if (rest.is_lattice() || rest.num_faces() == 0)
@@ -87,11 +145,17 @@ Eigen::MatrixXd biharmonic_cage_matrix(const MatrixX3d& CV, const MatrixX3i& CF,
     }
     Eigen::MatrixXd& M = Ms[omp_get_thread_num()];
     Eigen::MatrixXd& R = Rs[omp_get_thread_num()];
-    M.setZero(n, n);
-    R.setZero(n, n);
+    M.resize(n, n);
+    R.resize(n, n);
     bh::Scratch s;
     s.resize(nc, nt);
     MatR A(kTris * ns, n), B(kTris * ns, n);
+    for (Eigen::MatrixXd* m : {&M, &R}) {
+      populate_pages(m->data(), sizeof(double) * m->size());
+      m->setZero();
+    }
+    for (MatR* m : {&A, &B}) populate_pages(m->data(), sizeof(double) * m->size());
+    NormalEquations normal(kTris * ns, n);
 #pragma omp for schedule(dynamic, 1)
     for (int blk = 0; blk < nblocks; ++blk) {
       if (progress.cancelled()) continue;
@@ -108,10 +172,7 @@ Eigen::MatrixXd biharmonic_cage_matrix(const MatrixX3d& CV, const MatrixX3i& CF,
           for (int j = 0; j < 3; ++j) Br[CF(t, j)] -= bary[k][j];
         }
       }
-      const auto Ab = A.topRows(rows), Bb = B.topRows(rows);
-      M.selfadjointView<Eigen::Lower>().rankUpdate(Ab.transpose());
-      M.selfadjointView<Eigen::Lower>().rankUpdate(Bb.transpose());
-      R.noalias() += Ab.transpose() * Bb;
+      normal.add(rows, A.data(), B.data(), M, R);
       const int d = done.fetch_add(1) + 1;
       if (omp_get_thread_num() == 0) progress.set(0.5 * d / nblocks);
     }
@@ -151,7 +212,9 @@ void biharmonic_rows(const MatrixX3d& Xp, const MatrixX3d& CV, const MatrixX3i& 
     bh::Scratch s;
     s.resize(nc, nt);
     MatR H(kChunk, n), BH(kChunk, n), OUT(kChunk, n);
+    for (MatR* m : {&H, &BH, &OUT}) populate_pages(m->data(), sizeof(double) * m->size());
     std::vector<double> wind(kChunk);
+    RowsTimesSquare product(kChunk, n);
 #pragma omp for schedule(dynamic, 1)
     for (int ch = 0; ch < nchunks; ++ch) {
       if (progress.cancelled()) continue;
@@ -162,7 +225,7 @@ void biharmonic_rows(const MatrixX3d& Xp, const MatrixX3d& CV, const MatrixX3i& 
         double* b = BH.row(r).data();
         wind[r] = bh::point_terms(eta.data(), CV, T, s, -1, h, h + nc, b, b + nc);
       }
-      OUT.topRows(rows).noalias() = BH.topRows(rows) * X;
+      product.run(rows, BH.data(), X, OUT.data());  // OUT = BH X
       OUT.topRows(rows) += H.topRows(rows);
       for (int r = 0; r < rows; ++r) {
         double* o = OUT.row(r).data();
@@ -224,21 +287,13 @@ class BiharmonicDeformer final : public Deformer {
     const Eigen::MatrixXd X = biharmonic_cage_matrix(rest.points, rest.faces, progress);
     const double cage_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Binding b;
-    b.dense.resize(nv, nc);
-    b.psi.resize(nv, nt);
-    advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());
-    advise_huge_pages(b.psi.data(), sizeof(float) * b.psi.size());
-    std::vector<char> outside(nv, 0);
+    FloatRowStore rows(b, nv, nc, nt);
     progress.set_stage("biharmonic coordinates");
     biharmonic_rows(mesh.V, rest.points, rest.faces, X, options.threads, progress, 0.5,
                     [&](int v, const double* o, double wind) {
-                      outside[v] = wind < 0.5;
-                      float* pr = b.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
-                      float* qr = b.psi.data() + static_cast<std::ptrdiff_t>(v) * nt;
-                      for (int i = 0; i < nc; ++i) pr[i] = static_cast<float>(o[i]);
-                      for (int j = 0; j < nt; ++j) qr[j] = static_cast<float>(o[nc + j]);
+                      rows.store(v, o, o + nc, wind < 0.5);
                     });
-    for (int v = 0; v < nv; ++v) b.outside += outside[v];
+    b.outside = rows.outside_count();
     b.stats.emplace_back("cage_s", cage_s);
     b.stats.emplace_back("cage_samples", 64.0 * nt);
     return b;
