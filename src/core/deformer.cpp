@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "core/errors.hpp"
+#include "core/huge_pages.hpp"
 
 namespace cd {
 
@@ -200,6 +201,10 @@ Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions&
   b.num_vertices = mesh.num_vertices();
   b.num_controls = rest.num_points();
   b.rest = rest;
+  // V_rest into storage mapped in one call, not faulted in a page at a time
+  // (a same-size assignment keeps the storage).
+  b.rest_vertices.resize(mesh.V.rows(), 3);
+  populate_pages(b.rest_vertices.data(), sizeof(double) * b.rest_vertices.size());
   b.rest_vertices = mesh.V;
   b.outside_note.clear();
   if (b.outside > 0)

@@ -65,7 +65,7 @@ MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
     return m;
   }
   m.resize(rows, cols);
-  advise_huge_pages(m.data(), bytes_of(m));
+  populate_pages(m.data(), bytes_of(m));
   return m;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Storage for the float weight matrices binds write (Binding::dense, psi).
-// A fresh matrix is advised huge pages and left unwritten, so the threads
-// that fill it are the first to touch its pages. A matrix given back (the
+// A fresh matrix has its pages mapped in one call (core/huge_pages.hpp)
+// before the threads fill it. A matrix given back (the
 // binding a new one replaced, in the editor) is kept and handed to the next
 // bind that asks for exactly its number of entries: a rebind of the same
 // mesh and cage writes into pages already mapped instead of faulting in
@@ -13,8 +13,8 @@
 namespace cd {
 
 // A rows by cols matrix, uninitialised: a kept one with rows * cols entries
-// if there is one (reshaped, not reallocated), else a new huge-page-advised
-// allocation, and then every kept matrix is freed (the shapes changed: a new
+// if there is one (reshaped, not reallocated), else a new allocation with
+// its pages mapped up front (populate_pages), and then every kept matrix is freed (the shapes changed: a new
 // mesh or cage).
 MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
 

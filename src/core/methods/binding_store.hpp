@@ -1,9 +1,8 @@
 #pragma once
-// Storage of a Binding, mapped before it is written (core/huge_pages.hpp).
-//
 // The float store of a method whose rows come as double (W and, when it has
 // normal terms, Psi): Binding::dense (#V by #C) and Binding::psi (#V by #N)
-// sized once, their pages mapped up front (core/huge_pages.hpp), then each
+// sized once from the weight storage (core/weight_storage.hpp: reused, or
+// fresh with its pages mapped up front), then each
 // row rounded to float and written in place by the thread that computed it,
 // with the row's outside flag. Green, quad Green and biharmonic coordinates.
 #include <algorithm>
@@ -11,31 +10,17 @@
 #include <vector>
 
 #include "core/deformer.hpp"
-#include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 
 namespace cd {
-
-// Sizes b.rest_vertices to #V by 3 with its pages populated in one call:
-// Deformer::bind then copies V_rest into it (an assignment of the same size
-// keeps the storage) without a page fault per 4 KiB, which for the short
-// binds (FFD, Wachspress) is a good part of a cold bind.
-inline void prepare_rest_vertices(Binding& b, int nv) {
-  b.rest_vertices.resize(nv, 3);
-  populate_pages(b.rest_vertices.data(), sizeof(double) * b.rest_vertices.size());
-}
 
 class FloatRowStore {
  public:
   // nn = 0: no Psi. b.dense and b.psi are resized, their contents undefined
   // until every row is stored.
   FloatRowStore(Binding& b, int nv, int nc, int nn) : b_(b), nc_(nc), nn_(nn), outside_(nv, 0) {
-    prepare_rest_vertices(b, nv);
-    b.dense.resize(nv, nc);
-    populate_pages(b.dense.data(), sizeof(float) * b.dense.size());
-    if (nn > 0) {
-      b.psi.resize(nv, nn);
-      populate_pages(b.psi.data(), sizeof(float) * b.psi.size());
-    }
+    b.dense = take_weight_matrix(nv, nc);
+    if (nn > 0) b.psi = take_weight_matrix(nv, nn);
   }
   // Row v: phi (#C values), psi (#N values, unread when nn = 0).
   void store(int v, const double* phi, const double* psi, bool outside) {

@@ -10,9 +10,9 @@
 
 #include "core/errors.hpp"
 #include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
 #include "core/lattice.hpp"
-#include "core/methods/binding_store.hpp"
 
 namespace cd {
 
@@ -76,7 +76,6 @@ class FfdDeformer final : public Deformer {
       throw InvalidInput("the lattice has " + std::to_string(rest.num_points()) +
                          " points but its dimensions need " + std::to_string(nc) + ".");
     Binding b;
-    prepare_rest_vertices(b, nv);
     progress.set_stage("computing FFD weights");
     progress.set(0.0);
 
@@ -109,8 +108,7 @@ class FfdDeformer final : public Deformer {
       }
     }
     if (basis == FfdBasis::Bernstein) {
-      b.dense.resize(nv, nc);
-      populate_pages(b.dense.data(), sizeof(float) * b.dense.size());
+      b.dense = take_weight_matrix(nv, nc);
     } else {
       for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
       S.resize(nv, nc);

@@ -12,8 +12,8 @@
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
 #include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
-#include "core/methods/binding_store.hpp"
 #include "core/methods/harmonic_grid.hpp"
 #include "core/methods/harmonic_multigrid.hpp"
 
@@ -418,8 +418,7 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
   auto kept_weight = [&](int v, int i) { return dense(v, i) >= thr && dense(v, i) > 0.f; };
   const double density = static_cast<double>(count[nx]) / (static_cast<double>(nx) * nc);
   if (options.float_result && density > options.dense_above) {
-    res.dense.resize(nx, nc);
-    populate_pages(res.dense.data(), sizeof(float) * res.dense.size());
+    res.dense = take_weight_matrix(nx, nc);
 #pragma omp parallel for schedule(static)
     for (int v = 0; v < nx; ++v) {
       float* row = res.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
@@ -492,7 +491,6 @@ class HarmonicDeformer final : public Deformer {
     HarmonicResult hr = harmonic_coordinates(mesh.V, rest.points, rest.faces, ho, progress);
     const auto t_store = Clock::now();
     Binding b;
-    prepare_rest_vertices(b, mesh.num_vertices());
     b.num_vertices = mesh.num_vertices();
     b.num_controls = rest.num_points();
     b.dense = std::move(hr.dense);

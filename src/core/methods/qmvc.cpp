@@ -9,7 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
-#include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
 #include "core/methods/quad_geometry.hpp"
 
@@ -565,8 +565,7 @@ class QmvcDeformer final : public Deformer {
     require_dense_weights(mesh.num_vertices(), nc, "quad mean value coordinates",
                           "use a coarser cage or a decimated mesh");
     Binding b;
-    b.dense.resize(mesh.num_vertices(), nc);
-    advise_huge_pages(b.dense.data(), sizeof(float) * b.dense.size());
+    b.dense = take_weight_matrix(mesh.num_vertices(), nc);
     std::vector<char> outside;
     qmvc_rows(mesh.V, rest.points, cage_polygons(rest), kQmvcIntervals, progress, &outside,
               [&](int i, const double* w) {

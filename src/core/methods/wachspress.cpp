@@ -15,9 +15,8 @@
 
 #include "core/errors.hpp"
 #include "core/geometry.hpp"
-#include "core/huge_pages.hpp"
+#include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
-#include "core/methods/binding_store.hpp"
 
 namespace cd {
 
@@ -483,9 +482,7 @@ class WachspressDeformer final : public Deformer {
     require_dense_weights(mesh.num_vertices(), nc, "Wachspress coordinates",
                           "use a coarser cage or a decimated mesh");
     Binding b;
-    prepare_rest_vertices(b, mesh.num_vertices());
-    b.dense.resize(mesh.num_vertices(), nc);
-    populate_pages(b.dense.data(), sizeof(float) * b.dense.size());
+    b.dense = take_weight_matrix(mesh.num_vertices(), nc);
     std::vector<char> outside;
     wachspress_rows(S, mesh.V, progress, &outside, [&](int i, const double* w) {
       float* r = b.dense.data() + static_cast<std::ptrdiff_t>(i) * nc;
