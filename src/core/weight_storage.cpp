@@ -1,5 +1,6 @@
 #include "core/weight_storage.hpp"
 
+#include <atomic>
 #include <deque>
 #include <mutex>
 
@@ -10,6 +11,7 @@ namespace cd {
 namespace {
 
 constexpr std::size_t kMaxKept = 2;
+std::atomic<std::uint64_t> reused{0};
 constexpr std::size_t kMaxKeptBytes = std::size_t(2) << 30;
 
 std::mutex& pool_mutex() {
@@ -62,6 +64,7 @@ MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
   }
   if (m.size() == rows * cols && rows * cols > 0) {
     m.resize(rows, cols);  // same number of entries: Eigen keeps the buffer
+    reused.fetch_add(1, std::memory_order_relaxed);
     return m;
   }
   m.resize(rows, cols);
@@ -83,6 +86,8 @@ void release_weight_storage() {
     dropped.swap(pool());
   }
 }
+
+std::uint64_t weight_matrices_reused() { return reused.load(std::memory_order_relaxed); }
 
 std::size_t kept_weight_bytes() {
   std::lock_guard<std::mutex> lock(pool_mutex());

@@ -7,6 +7,7 @@
 // mesh and cage writes into pages already mapped instead of faulting in
 // fresh ones. Thread-safe.
 #include <cstddef>
+#include <cstdint>
 
 #include "core/deformer.hpp"
 
@@ -22,8 +23,10 @@ MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
 // 2 GiB are kept; older ones are freed). b is left without them.
 void give_back_weights(Binding&& b);
 
-// Frees every kept matrix; what they hold in bytes.
+// Frees every kept matrix; what they hold in bytes; how many takes so far
+// got a kept matrix.
 void release_weight_storage();
 std::size_t kept_weight_bytes();
+std::uint64_t weight_matrices_reused();
 
 }  // namespace cd

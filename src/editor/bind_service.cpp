@@ -38,6 +38,7 @@ std::optional<TaskResult<Binding>> BindService::poll() {
   if (!r) return r;
   if (r->value) {
     binding_ = recycled_when_released(r->value);
+    ++completed_;
     key_ = asked_;
     seconds_ = r->seconds;
   } else {

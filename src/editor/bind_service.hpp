@@ -50,6 +50,7 @@ class BindService {
   const BindKey& key() const { return key_; }         // what binding() was computed for
   int grid() const { return key_.grid; }              // harmonic: binding()'s grid; 0: another method
   double seconds() const { return seconds_; }         // how long binding()'s bind took
+  int completed() const { return completed_; }        // binds that succeeded so far
   const std::string& method() const { return method_; }  // the method last started
   const std::string& last_error() const { return error_; }  // the last bind's failure; empty: none since start
 
@@ -66,6 +67,7 @@ class BindService {
   std::shared_ptr<const Binding> binding_;
   BindKey key_;
   double seconds_ = 0.0;
+  int completed_ = 0;
 };
 
 }  // namespace cd::editor

@@ -16,6 +16,7 @@
 #include <thread>
 #include "core/io/atomic_file.hpp"
 #include "core/resources.hpp"
+#include "core/weight_storage.hpp"
 #include "editor/app.hpp"
 #include "editor/gl.hpp"
 
@@ -64,6 +65,8 @@ void App::write_state_file() {
   j["binding_method"] = bind_.binding() ? bind_.binding()->method : "";
   j["binding_grid"] = bind_.binding() ? bind_.grid() : 0;
   j["bind_seconds"] = bind_.seconds();
+  j["binds_done"] = bind_.completed();
+  j["weight_matrices_reused"] = weight_matrices_reused();
   j["grid_field"] = {ui_.grid_field[0], ui_.grid_field[1]};
   j["idle_waits"] = idle_waits_;
   j["bind_running"] = bind_.running();

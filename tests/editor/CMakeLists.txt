@@ -46,7 +46,8 @@ foreach(name DrawnWithoutDiagonals ExportPosedCageKeepsTheFaces QgcBindsTheCageA
   set_tests_properties(editor.quads.${name} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
 foreach(name IdleSleeps VectorFieldOnFfdPose HarmonicGridRebinds NewCageDropsOldEdits SessionInRecentFiles
-             NoCageDialogChangesNothing NumpadViews ModalTransformsTyped)
+             NoCageDialogChangesNothing NumpadViews ModalTransformsTyped
+             RebindReusesTheReplacedBindingsStorage)
   add_test(NAME editor.fixes.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Fixes.${name})

@@ -317,3 +317,25 @@ TEST(Fixes, ModalTransformsTyped) {
   EXPECT_EQ(vec(s4["control"]["points"]), P);
   EXPECT_EQ(s4.value("undo_steps", 0), 2);
 }
+
+// A rebind of the same mesh and cage writes into the weight matrix of the
+// binding it replaced two binds ago (the one just replaced is still drawn
+// while the next bind runs), not into freshly faulted memory: Ctrl+B three
+// times, and the third bind took a kept matrix.
+TEST(Fixes, RebindReusesTheReplacedBindingsStorage) {
+  const fs::path dir = workdir("reuse");
+  Editor ed(dir, {"--method", "mvc"});
+  const json s1 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
+                              "the default scene bound");
+  EXPECT_EQ(s1.value("weight_matrices_reused", -1), 0);
+  for (int k = 2; k <= 3; ++k) {
+    std::this_thread::sleep_for(300ms);
+    xdo("key ctrl+b");
+    ed.wait_for([k](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= k; }, 120s,
+                "bound again with Ctrl+B");
+  }
+  const json s3 = ed.state();
+  EXPECT_EQ(s3.value("binding_method", ""), "mvc");
+  EXPECT_GE(s3.value("weight_matrices_reused", 0), 1);
+}
+
