@@ -201,7 +201,7 @@ Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions&
   b.num_vertices = mesh.num_vertices();
   b.num_controls = rest.num_points();
   b.rest = rest;
-  // V_rest into storage mapped in one call, not faulted in a page at a time
+  // V_rest into storage mapped up front (populate_pages), not faulted in a page at a time
   // (a same-size assignment keeps the storage).
   b.rest_vertices.resize(mesh.V.rows(), 3);
   populate_pages(b.rest_vertices.data(), sizeof(double) * b.rest_vertices.size());
