@@ -116,14 +116,43 @@ inline double atan2_coarse(double y, double x) {
   return y < 0 ? -r : r;
 }
 
+// The cage as the vectorised evaluation reads it: vertex coordinates as
+// three arrays (cx, cy, cz: #C), triangle corners (f0, f1, f2: #T), and for
+// each vertex j the corners that touch it, corner[start[j] .. start[j+1]),
+// numbered i·#T + t for corner i of triangle t, so a vertex's weight is a sum
+// it gathers rather than one scattered into by every triangle.
+struct CageLayout {
+  std::vector<double> cx, cy, cz;
+  std::vector<int> f0, f1, f2;
+  std::vector<int> start, corner;
+  CageLayout(const MatrixX3d& CV, const MatrixX3i& CF);
+};
+
+CageLayout::CageLayout(const MatrixX3d& CV, const MatrixX3i& CF) {
+  const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
+  cx.resize(nc), cy.resize(nc), cz.resize(nc);
+  for (int j = 0; j < nc; ++j) cx[j] = CV(j, 0), cy[j] = CV(j, 1), cz[j] = CV(j, 2);
+  f0.resize(nt), f1.resize(nt), f2.resize(nt);
+  start.assign(nc + 1, 0);
+  for (int t = 0; t < nt; ++t) {
+    f0[t] = CF(t, 0), f1[t] = CF(t, 1), f2[t] = CF(t, 2);
+    for (int i = 0; i < 3; ++i) ++start[CF(t, i) + 1];
+  }
+  for (int j = 0; j < nc; ++j) start[j + 1] += start[j];
+  corner.resize(3 * size_t(nt));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int i = 0; i < 3; ++i)
+    for (int t = 0; t < nt; ++t) corner[fill[CF(t, i)]++] = i * nt + t;
+}
+
 // Per-thread scratch for the vectorised evaluation.
 struct Scratch {
   std::vector<double> ux, uy, uz, d, id;      // per cage vertex (id = 1 / d)
-  std::vector<double> w0, w1, w2;             // per triangle
+  std::vector<double> wc;                     // per triangle corner, numbered as in CageLayout
   std::vector<int> onface;                    // per triangle
   std::vector<double> g;                      // per triangle: the 12 gathered inputs, SoA
   explicit Scratch(int nc, int nt)
-      : ux(nc), uy(nc), uz(nc), d(nc), id(nc), w0(nt), w1(nt), w2(nt), onface(nt), g(12 * size_t(nt)) {}
+      : ux(nc), uy(nc), uz(nc), d(nc), id(nc), wc(3 * size_t(nt)), onface(nt), g(12 * size_t(nt)) {}
 };
 
 // The same pseudocode, rewritten for SIMD over triangles with exact forms
@@ -142,33 +171,40 @@ struct Scratch {
 // Ω = 2 atan2(det, 1 + cos θ_0 + cos θ_1 + cos θ_2) (van Oosterom and
 // Strackee 1983): |Σ Ω| / 4π is the winding number, 1 inside and 0 outside.
 // Returns whether x is outside the cage (on the cage counts as inside).
-bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0, const int* f1,
-                    const int* f2, int nt, double eps_d, Scratch& s, double* w) {
-  const int nc = static_cast<int>(CV.rows());
+bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps_d, Scratch& s,
+                    double* w) {
+  const int nc = static_cast<int>(cage.cx.size()), nt = static_cast<int>(cage.f0.size());
+  const int *f0 = cage.f0.data(), *f1 = cage.f1.data(), *f2 = cage.f2.data();
+  const double *cx = cage.cx.data(), *cy = cage.cy.data(), *cz = cage.cz.data();
   double* ux = s.ux.data();
   double* uy = s.uy.data();
   double* uz = s.uz.data();
   double* d = s.d.data();
-  for (int j = 0; j < nc; ++j) w[j] = 0.0;
-  int at_vertex = -1;
+  double* id = s.id.data();
+  const double x0 = x[0], x1 = x[1], x2 = x[2];
+  int near_vertex = 0;
+#pragma omp simd reduction(| : near_vertex)
   for (int j = 0; j < nc; ++j) {
-    const double dx = CV(j, 0) - x[0], dy = CV(j, 1) - x[1], dz = CV(j, 2) - x[2];
+    const double dx = cx[j] - x0, dy = cy[j] - x1, dz = cz[j] - x2;
     const double dj = std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (dj < eps_d && at_vertex < 0) at_vertex = j;
+    near_vertex |= dj < eps_d;
     d[j] = dj;
-    const double inv = 1.0 / dj;
-    s.id[j] = inv;
+    const double inv = 1.0 / (dj > 0 ? dj : 1.0);
+    id[j] = inv;
     ux[j] = dx * inv;
     uy[j] = dy * inv;
     uz[j] = dz * inv;
   }
-  if (at_vertex >= 0) {
-    w[at_vertex] = 1.0;
+  if (near_vertex) {
+    int j = 0;
+    while (!(d[j] < eps_d)) ++j;
+    for (int k = 0; k < nc; ++k) w[k] = 0.0;
+    w[j] = 1.0;
     return false;
   }
-  double* w0 = s.w0.data();
-  double* w1 = s.w1.data();
-  double* w2 = s.w2.data();
+  double* w0 = s.wc.data();
+  double* w1 = w0 + nt;
+  double* w2 = w1 + nt;
   int* onface = s.onface.data();
   // Gather the triangles' unit vectors and distances into contiguous arrays
   // first (hardware gathers are slow or disabled on some CPUs), so the main
@@ -179,9 +215,9 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
          *gdc = gdb + nt;
   for (int t = 0; t < nt; ++t) {
     const int a = f0[t], b = f1[t], c = f2[t];
-    gax[t] = ux[a], gay[t] = uy[a], gaz[t] = uz[a], gda[t] = s.id[a];
-    gbx[t] = ux[b], gby[t] = uy[b], gbz[t] = uz[b], gdb[t] = s.id[b];
-    gcx[t] = ux[c], gcy[t] = uy[c], gcz[t] = uz[c], gdc[t] = s.id[c];
+    gax[t] = ux[a], gay[t] = uy[a], gaz[t] = uz[a], gda[t] = id[a];
+    gbx[t] = ux[b], gby[t] = uy[b], gbz[t] = uz[b], gdb[t] = id[b];
+    gcx[t] = ux[c], gcy[t] = uy[c], gcz[t] = uz[c], gdc[t] = id[c];
   }
   int any_onface = 0;
   double solid = 0.0;
@@ -233,6 +269,7 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
     // x on a face (or within kMvcEpsilon of one, in angle): its planar
     // barycentric coordinates, twice the areas of the sub-triangles; on an
     // edge the third vanishes and this is the 1-D rule along the edge.
+    for (int k = 0; k < nc; ++k) w[k] = 0.0;
     for (int t = 0; t < nt; ++t) {
       if (!onface[t]) continue;
       const int vi[3] = {f0[t], f1[t], f2[t]};
@@ -248,13 +285,15 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const MatrixX3d& CV, const int* f0
     }
   }
   double total = 0.0;
-  for (int t = 0; t < nt; ++t) {
-    w[f0[t]] += w0[t];
-    w[f1[t]] += w1[t];
-    w[f2[t]] += w2[t];
-    total += w0[t] + w1[t] + w2[t];
+  const int *start = cage.start.data(), *corner = cage.corner.data();
+  for (int j = 0; j < nc; ++j) {
+    double sum = 0.0;
+    for (int k = start[j]; k < start[j + 1]; ++k) sum += w0[corner[k]];
+    w[j] = sum;
+    total += sum;
   }
   const double inv_total = 1.0 / total;
+#pragma omp simd
   for (int j = 0; j < nc; ++j) w[j] *= inv_total;
   return std::abs(solid) < 2.0 * kPi;
 }
@@ -282,12 +321,7 @@ void mvc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, Prog
   const int n = static_cast<int>(X.rows());
   const int nc = static_cast<int>(CV.rows());
   const int nt = static_cast<int>(CF.rows());
-  std::vector<int> f0(nt), f1(nt), f2(nt);
-  for (int t = 0; t < nt; ++t) {
-    f0[t] = CF(t, 0);
-    f1[t] = CF(t, 1);
-    f2[t] = CF(t, 2);
-  }
+  const CageLayout cage(CV, CF);
   if (outside) outside->assign(n, 0);
   std::atomic<int> done{0};
   constexpr int kChunk = 64;
@@ -300,8 +334,7 @@ void mvc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, Prog
       if (progress.cancelled()) continue;
       const int c1 = std::min(n, c0 + kChunk);
       for (int i = c0; i < c1; ++i) {
-        const bool out = mvc_point_fast(X.row(i).transpose(), CV, f0.data(), f1.data(), f2.data(),
-                                        nt, eps_d, scratch, row.data());
+        const bool out = mvc_point_fast(X.row(i).transpose(), cage, eps_d, scratch, row.data());
         if (outside) (*outside)[i] = out;
         write(i, row.data());
       }
