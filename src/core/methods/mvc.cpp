@@ -119,17 +119,23 @@ inline double atan2_coarse(double y, double x) {
 // The cage as the vectorised evaluation reads it: vertex coordinates as
 // three arrays (cx, cy, cz: #C), triangle corners (f0, f1, f2: #T), and for
 // each vertex j the corners that touch it, corner[start[j] .. start[j+1]),
-// numbered i·#T + t for corner i of triangle t, so a vertex's weight is a sum
-// it gathers rather than one scattered into by every triangle.
+// numbered i·np + t for corner i of triangle t, so a vertex's weight is a sum
+// it gathers rather than one scattered into by every triangle. np is #T
+// rounded up to a whole number of SIMD vectors: the triangle loop runs over
+// np lanes, the padding lanes made degenerate (skipped, no solid angle), so
+// no triangle falls to a scalar remainder loop.
 struct CageLayout {
+  static constexpr int kLanes = 8;
   std::vector<double> cx, cy, cz;
   std::vector<int> f0, f1, f2;
   std::vector<int> start, corner;
+  int np = 0;
   CageLayout(const MatrixX3d& CV, const MatrixX3i& CF);
 };
 
 CageLayout::CageLayout(const MatrixX3d& CV, const MatrixX3i& CF) {
   const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
+  np = (nt + kLanes - 1) / kLanes * kLanes;
   cx.resize(nc), cy.resize(nc), cz.resize(nc);
   for (int j = 0; j < nc; ++j) cx[j] = CV(j, 0), cy[j] = CV(j, 1), cz[j] = CV(j, 2);
   f0.resize(nt), f1.resize(nt), f2.resize(nt);
@@ -142,7 +148,7 @@ CageLayout::CageLayout(const MatrixX3d& CV, const MatrixX3i& CF) {
   corner.resize(3 * size_t(nt));
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (int i = 0; i < 3; ++i)
-    for (int t = 0; t < nt; ++t) corner[fill[CF(t, i)]++] = i * nt + t;
+    for (int t = 0; t < nt; ++t) corner[fill[CF(t, i)]++] = i * np + t;
 }
 
 // Per-thread scratch for the vectorised evaluation.
@@ -151,8 +157,15 @@ struct Scratch {
   std::vector<double> wc;                     // per triangle corner, numbered as in CageLayout
   std::vector<int> onface;                    // per triangle
   std::vector<double> g;                      // per triangle: the 12 gathered inputs, SoA
-  explicit Scratch(int nc, int nt)
-      : ux(nc), uy(nc), uz(nc), d(nc), id(nc), wc(3 * size_t(nt)), onface(nt), g(12 * size_t(nt)) {}
+  // np: the padded triangle count; the padding lanes are set once to three
+  // equal unit vectors, which the triangle loop skips as coplanar.
+  Scratch(int nc, int nt, int np)
+      : ux(nc), uy(nc), uz(nc), d(nc), id(nc), wc(3 * size_t(np)), onface(np), g(12 * size_t(np)) {
+    for (int k = 0; k < 12; ++k) {  // a, b, c = (1, 0, 0); 1/d = 1
+      const double value = (k == 0 || k == 3 || k == 6 || k >= 9) ? 1.0 : 0.0;
+      for (int t = nt; t < np; ++t) g[size_t(k) * np + t] = value;
+    }
+  }
 };
 
 // The same pseudocode, rewritten for SIMD over triangles with exact forms
@@ -173,7 +186,7 @@ struct Scratch {
 // Returns whether x is outside the cage (on the cage counts as inside).
 bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps_d, Scratch& s,
                     double* w) {
-  const int nc = static_cast<int>(cage.cx.size()), nt = static_cast<int>(cage.f0.size());
+  const int nc = static_cast<int>(cage.cx.size()), nt = static_cast<int>(cage.f0.size()), np = cage.np;
   const int *f0 = cage.f0.data(), *f1 = cage.f1.data(), *f2 = cage.f2.data();
   const double *cx = cage.cx.data(), *cy = cage.cy.data(), *cz = cage.cz.data();
   double* ux = s.ux.data();
@@ -203,16 +216,16 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps
     return false;
   }
   double* w0 = s.wc.data();
-  double* w1 = w0 + nt;
-  double* w2 = w1 + nt;
+  double* w1 = w0 + np;
+  double* w2 = w1 + np;
   int* onface = s.onface.data();
   // Gather the triangles' unit vectors and distances into contiguous arrays
   // first (hardware gathers are slow or disabled on some CPUs), so the main
   // loop is pure unit-stride SIMD.
   double* gax = s.g.data();
-  double *gay = gax + nt, *gaz = gay + nt, *gbx = gaz + nt, *gby = gbx + nt, *gbz = gby + nt;
-  double *gcx = gbz + nt, *gcy = gcx + nt, *gcz = gcy + nt, *gda = gcz + nt, *gdb = gda + nt,
-         *gdc = gdb + nt;
+  double *gay = gax + np, *gaz = gay + np, *gbx = gaz + np, *gby = gbx + np, *gbz = gby + np;
+  double *gcx = gbz + np, *gcy = gcx + np, *gcz = gcy + np, *gda = gcz + np, *gdb = gda + np,
+         *gdc = gdb + np;
   for (int t = 0; t < nt; ++t) {
     const int a = f0[t], b = f1[t], c = f2[t];
     gax[t] = ux[a], gay[t] = uy[a], gaz[t] = uz[a], gda[t] = id[a];
@@ -222,7 +235,7 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps
   int any_onface = 0;
   double solid = 0.0;
 #pragma omp simd reduction(| : any_onface) reduction(+ : solid)
-  for (int t = 0; t < nt; ++t) {
+  for (int t = 0; t < np; ++t) {
     const double ax = gax[t], ay = gay[t], az = gaz[t];
     const double bx = gbx[t], by = gby[t], bz = gbz[t];
     const double cx = gcx[t], cy = gcy[t], cz = gcz[t];
@@ -327,7 +340,7 @@ void mvc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, Prog
   constexpr int kChunk = 64;
 #pragma omp parallel
   {
-    Scratch scratch(nc, nt);
+    Scratch scratch(nc, nt, cage.np);
     std::vector<double> row(nc);
 #pragma omp for schedule(dynamic, 1)
     for (int c0 = 0; c0 < n; c0 += kChunk) {
