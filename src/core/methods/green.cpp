@@ -239,10 +239,20 @@ CD_INLINE double phi_term(double wok, double Nx, double Ny, double Nz, double wx
   return d != 0.0 ? (Nx * wx + Ny * wy + Nz * wz) / (d != 0.0 ? d : 1.0) : 0.0;
 }
 
-// Cage data in structure-of-arrays form for green_point_simd.
+// Cage data in structure-of-arrays form for green_point_simd: vertex
+// coordinates (cx, cy, cz: #C), corners (i0, i1, i2: #T), unit normals
+// (nx, ny, nz: np), and for each vertex k the corners touching it,
+// corner[start[k] .. start[k+1]), numbered l·np + j for corner l of triangle
+// j. np is #T rounded up to whole SIMD vectors; the padding lanes hold a
+// fixed triangle away from the point whose results are never read, so no
+// triangle goes through a scalar remainder loop.
 struct CageSoA {
+  static constexpr int kLanes = 8;
+  std::vector<double> cx, cy, cz;
   std::vector<int> i0, i1, i2;
   std::vector<double> nx, ny, nz;
+  std::vector<int> start, corner;
+  int nt = 0, np = 0;
 };
 
 // Unit normals of the cage's triangles (zero for a degenerate one).
@@ -257,61 +267,81 @@ std::vector<V3> face_normals(const MatrixX3d& CV, const MatrixX3i& CF) {
   return n;
 }
 
-CageSoA make_soa(const MatrixX3i& CF, const std::vector<V3>& normals) {
+CageSoA make_soa(const MatrixX3d& CV, const MatrixX3i& CF, const std::vector<V3>& normals) {
   CageSoA c;
-  const int nt = static_cast<int>(CF.rows());
+  const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
+  c.nt = nt;
+  c.np = (nt + CageSoA::kLanes - 1) / CageSoA::kLanes * CageSoA::kLanes;
+  for (auto* v : {&c.cx, &c.cy, &c.cz}) v->resize(nc);
+  for (int k = 0; k < nc; ++k) c.cx[k] = CV(k, 0), c.cy[k] = CV(k, 1), c.cz[k] = CV(k, 2);
   for (auto* v : {&c.i0, &c.i1, &c.i2}) v->resize(nt);
-  for (auto* v : {&c.nx, &c.ny, &c.nz}) v->resize(nt);
+  const double third = 1.0 / std::sqrt(3.0);  // the padding triangle's normal
+  for (auto* v : {&c.nx, &c.ny, &c.nz}) v->assign(c.np, third);
+  c.start.assign(nc + 1, 0);
   for (int j = 0; j < nt; ++j) {
     c.i0[j] = CF(j, 0), c.i1[j] = CF(j, 1), c.i2[j] = CF(j, 2);
     c.nx[j] = normals[j][0], c.ny[j] = normals[j][1], c.nz[j] = normals[j][2];
+    for (int l = 0; l < 3; ++l) ++c.start[CF(j, l) + 1];
   }
+  for (int k = 0; k < nc; ++k) c.start[k + 1] += c.start[k];
+  c.corner.resize(3 * static_cast<size_t>(nt));
+  std::vector<int> fill(c.start.begin(), c.start.end() - 1);
+  for (int l = 0; l < 3; ++l)
+    for (int j = 0; j < nt; ++j) c.corner[fill[CF(j, l)]++] = l * c.np + j;
   return c;
 }
 
-// Per-thread scratch of green_point_simd.
+// Per-thread scratch of green_point_simd, for a cage of nc vertices and np
+// padded triangles; the padding lanes of g hold the corners (1,0,0),
+// (0,1,0), (0,0,1) relative to the point, set once.
 struct GreenScratch {
-  std::vector<double> vx, vy, vz, c0, c1, c2, redo;
-  std::vector<double> g;  // 9 * #T: the triangles' corner vectors, gathered (SoA)
-  void resize(int nc, int nt) {
+  std::vector<double> vx, vy, vz, cs, redo;  // cs: 3 * np corner terms, c0 | c1 | c2
+  std::vector<double> g;  // 9 * np: the triangles' corner vectors, gathered (SoA)
+  void resize(int nc, int nt, int np) {
     for (auto* v : {&vx, &vy, &vz}) v->resize(nc);
-    for (auto* v : {&c0, &c1, &c2, &redo}) v->resize(nt);
-    g.resize(9 * static_cast<size_t>(nt));
+    cs.resize(3 * static_cast<size_t>(np));
+    redo.resize(np);
+    g.assign(9 * static_cast<size_t>(np), 0.0);
+    for (int k : {0, 4, 8})
+      for (int j = nt; j < np; ++j) g[k * static_cast<size_t>(np) + j] = 1.0;
   }
 };
 
 // Coordinates of one point eta, as green_point_reference, vectorised over
-// triangles; phi and psi are overwritten. Returns sum phi (1 inside the
-// cage, 0 outside: Green's identity for the constant function).
-double green_point_simd(const V3& eta, const MatrixX3d& CV, const CageSoA& cage,
-                        GreenScratch& w, double* phi, double* psi) {
-  const int nc = static_cast<int>(CV.rows());
-  const int nt = static_cast<int>(cage.i0.size());
-  for (int i = 0; i < nc; ++i) {
-    w.vx[i] = CV(i, 0) - eta[0];
-    w.vy[i] = CV(i, 1) - eta[1];
-    w.vz[i] = CV(i, 2) - eta[2];
+// triangles; phi (#C) and psi (np: the padding lanes are scratch) are
+// overwritten. Returns sum phi (1 inside the cage, 0 outside: Green's
+// identity for the constant function).
+double green_point_simd(const V3& eta, const CageSoA& cage, GreenScratch& w, double* phi,
+                        double* psi) {
+  const int nc = static_cast<int>(cage.cx.size());
+  const int nt = cage.nt, np = cage.np;
+  {
+    const double ex = eta[0], ey = eta[1], ez = eta[2];
+    const double *cx = cage.cx.data(), *cy = cage.cy.data(), *cz = cage.cz.data();
+    double *ox = w.vx.data(), *oy = w.vy.data(), *oz = w.vz.data();
+#pragma omp simd
+    for (int i = 0; i < nc; ++i) ox[i] = cx[i] - ex, oy[i] = cy[i] - ey, oz[i] = cz[i] - ez;
   }
   const int* i0 = cage.i0.data();
   const int* i1 = cage.i1.data();
   const int* i2 = cage.i2.data();
   const double *vx = w.vx.data(), *vy = w.vy.data(), *vz = w.vz.data();
   const double *nxa = cage.nx.data(), *nya = cage.ny.data(), *nza = cage.nz.data();
-  double *c0 = w.c0.data(), *c1 = w.c1.data(), *c2 = w.c2.data(), *redo = w.redo.data();
+  double *c0 = w.cs.data(), *c1 = c0 + np, *c2 = c1 + np, *redo = w.redo.data();
   // Gather the corners into contiguous arrays first: hardware gathers are
   // slow or disabled on some CPUs, and the main loop is then unit-stride.
   // (Flags are doubles selected by single comparisons: GCC 12 does not
   // vectorise a bool chosen by another condition, which && can produce.)
   double* gax = w.g.data();
-  double *gay = gax + nt, *gaz = gay + nt, *gbx = gaz + nt, *gby = gbx + nt, *gbz = gby + nt;
-  double *gcx = gbz + nt, *gcy = gcx + nt, *gcz = gcy + nt;
+  double *gay = gax + np, *gaz = gay + np, *gbx = gaz + np, *gby = gbx + np, *gbz = gby + np;
+  double *gcx = gbz + np, *gcy = gcx + np, *gcz = gcy + np;
   for (int j = 0; j < nt; ++j) {
     gax[j] = vx[i0[j]], gay[j] = vy[i0[j]], gaz[j] = vz[i0[j]];
     gbx[j] = vx[i1[j]], gby[j] = vy[i1[j]], gbz[j] = vz[i1[j]];
     gcx[j] = vx[i2[j]], gcy[j] = vy[i2[j]], gcz[j] = vz[i2[j]];
   }
 #pragma omp simd
-  for (int j = 0; j < nt; ++j) {
+  for (int j = 0; j < np; ++j) {
     const double ax = gax[j], ay = gay[j], az = gaz[j];
     const double bx = gbx[j], by = gby[j], bz = gbz[j];
     const double cx = gcx[j], cy = gcy[j], cz = gcz[j];
@@ -358,14 +388,14 @@ double green_point_simd(const V3& eta, const MatrixX3d& CV, const CageSoA& cage,
     reference_triangle(v, V3(nxa[j], nya[j], nza[j]), psi[j], add);
     c0[j] = add[0], c1[j] = add[1], c2[j] = add[2];
   }
-  for (int i = 0; i < nc; ++i) phi[i] = 0.0;
-  for (int j = 0; j < nt; ++j) {
-    phi[i0[j]] += c0[j];
-    phi[i1[j]] += c1[j];
-    phi[i2[j]] += c2[j];
-  }
   double sum = 0.0;
-  for (int i = 0; i < nc; ++i) sum += phi[i];
+  const int *start = cage.start.data(), *corner = cage.corner.data();
+  for (int i = 0; i < nc; ++i) {
+    double acc = 0.0;
+    for (int k = start[i]; k < start[i + 1]; ++k) acc += c0[corner[k]];
+    phi[i] = acc;
+    sum += acc;
+  }
   return sum;
 }
 
@@ -408,7 +438,7 @@ template <class Store>
 void green_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, int threads,
                 Progress& progress, bool reference, Store&& store) {
   const std::vector<V3> normals = face_normals(CV, CF);
-  const CageSoA soa = make_soa(CF, normals);
+  const CageSoA soa = make_soa(CV, CF, normals);
   const int nx = static_cast<int>(X.rows());
   const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
   std::atomic<int> done{0};
@@ -416,9 +446,9 @@ void green_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, in
   const int nchunks = (nx + chunk - 1) / chunk;
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
   {
-    std::vector<double> phi(nc), psi(nt);
+    std::vector<double> phi(nc), psi(soa.np);  // psi: its first nt entries are the row
     GreenScratch scratch;
-    scratch.resize(nc, nt);
+    scratch.resize(nc, nt, soa.np);
 #pragma omp for schedule(dynamic, 1)
     for (int ch = 0; ch < nchunks; ++ch) {
       if (progress.cancelled()) continue;
@@ -430,7 +460,7 @@ void green_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, in
           std::fill(psi.begin(), psi.end(), 0.0);
           chi = green_point_reference(eta, CV, CF, normals, phi.data(), psi.data());
         } else {
-          chi = green_point_simd(eta, CV, soa, scratch, phi.data(), psi.data());
+          chi = green_point_simd(eta, soa, scratch, phi.data(), psi.data());
         }
         extend_outside(eta, chi, CV, CF, normals, phi.data(), psi.data());
         store(v, phi.data(), psi.data(), chi);
