@@ -12,6 +12,7 @@
 #include "core/memory_budget.hpp"
 #include "core/methods/binding_store.hpp"
 
+#include "core/methods/corner_sums.hpp"
 #include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
 
 namespace cd {
@@ -241,17 +242,16 @@ CD_INLINE double phi_term(double wok, double Nx, double Ny, double Nz, double wx
 
 // Cage data in structure-of-arrays form for green_point_simd: vertex
 // coordinates (cx, cy, cz: #C), corners (i0, i1, i2: #T), unit normals
-// (nx, ny, nz: np), and for each vertex k the corners touching it,
-// corner[start[k] .. start[k+1]), numbered l·np + j for corner l of triangle
-// j. np is #T rounded up to whole SIMD vectors; the padding lanes hold a
+// (nx, ny, nz: np), and the corners touching each vertex (corner terms in
+// three arrays of np). np is #T rounded up to whole SIMD vectors
+// (padded_triangles); the padding lanes hold a
 // fixed triangle away from the point whose results are never read, so no
 // triangle goes through a scalar remainder loop.
 struct CageSoA {
-  static constexpr int kLanes = 8;
   std::vector<double> cx, cy, cz;
   std::vector<int> i0, i1, i2;
   std::vector<double> nx, ny, nz;
-  std::vector<int> start, corner;
+  CornerIndex corners;
   int nt = 0, np = 0;
 };
 
@@ -271,23 +271,17 @@ CageSoA make_soa(const MatrixX3d& CV, const MatrixX3i& CF, const std::vector<V3>
   CageSoA c;
   const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
   c.nt = nt;
-  c.np = (nt + CageSoA::kLanes - 1) / CageSoA::kLanes * CageSoA::kLanes;
+  c.np = padded_triangles(nt);
   for (auto* v : {&c.cx, &c.cy, &c.cz}) v->resize(nc);
   for (int k = 0; k < nc; ++k) c.cx[k] = CV(k, 0), c.cy[k] = CV(k, 1), c.cz[k] = CV(k, 2);
   for (auto* v : {&c.i0, &c.i1, &c.i2}) v->resize(nt);
   const double third = 1.0 / std::sqrt(3.0);  // the padding triangle's normal
   for (auto* v : {&c.nx, &c.ny, &c.nz}) v->assign(c.np, third);
-  c.start.assign(nc + 1, 0);
   for (int j = 0; j < nt; ++j) {
     c.i0[j] = CF(j, 0), c.i1[j] = CF(j, 1), c.i2[j] = CF(j, 2);
     c.nx[j] = normals[j][0], c.ny[j] = normals[j][1], c.nz[j] = normals[j][2];
-    for (int l = 0; l < 3; ++l) ++c.start[CF(j, l) + 1];
   }
-  for (int k = 0; k < nc; ++k) c.start[k + 1] += c.start[k];
-  c.corner.resize(3 * static_cast<size_t>(nt));
-  std::vector<int> fill(c.start.begin(), c.start.end() - 1);
-  for (int l = 0; l < 3; ++l)
-    for (int j = 0; j < nt; ++j) c.corner[fill[CF(j, l)]++] = l * c.np + j;
+  c.corners = CornerIndex(CF, nc, c.np);
   return c;
 }
 
@@ -388,15 +382,7 @@ double green_point_simd(const V3& eta, const CageSoA& cage, GreenScratch& w, dou
     reference_triangle(v, V3(nxa[j], nya[j], nza[j]), psi[j], add);
     c0[j] = add[0], c1[j] = add[1], c2[j] = add[2];
   }
-  double sum = 0.0;
-  const int *start = cage.start.data(), *corner = cage.corner.data();
-  for (int i = 0; i < nc; ++i) {
-    double acc = 0.0;
-    for (int k = start[i]; k < start[i + 1]; ++k) acc += c0[corner[k]];
-    phi[i] = acc;
-    sum += acc;
-  }
-  return sum;
+  return cage.corners.sum(c0, phi);
 }
 
 

@@ -13,6 +13,7 @@
 #include "core/weight_storage.hpp"
 #include "core/memory_budget.hpp"
 
+#include "core/methods/corner_sums.hpp"
 #include "core/methods/libmvec.hpp"  // the SIMD variants of log and atan2
 
 namespace cd {
@@ -117,38 +118,27 @@ inline double atan2_coarse(double y, double x) {
 }
 
 // The cage as the vectorised evaluation reads it: vertex coordinates as
-// three arrays (cx, cy, cz: #C), triangle corners (f0, f1, f2: #T), and for
-// each vertex j the corners that touch it, corner[start[j] .. start[j+1]),
-// numbered i·np + t for corner i of triangle t, so a vertex's weight is a sum
-// it gathers rather than one scattered into by every triangle. np is #T
-// rounded up to a whole number of SIMD vectors: the triangle loop runs over
-// np lanes, the padding lanes made degenerate (skipped, no solid angle), so
-// no triangle falls to a scalar remainder loop.
+// three arrays (cx, cy, cz: #C), triangle corners (f0, f1, f2: #T), and the
+// corners that touch each vertex (corner terms in three arrays of np). np is
+// #T rounded up to whole SIMD vectors (padded_triangles): the triangle loop
+// runs over np lanes, the padding lanes made degenerate (skipped, no solid
+// angle).
 struct CageLayout {
-  static constexpr int kLanes = 8;
   std::vector<double> cx, cy, cz;
   std::vector<int> f0, f1, f2;
-  std::vector<int> start, corner;
+  CornerIndex corners;
   int np = 0;
   CageLayout(const MatrixX3d& CV, const MatrixX3i& CF);
 };
 
 CageLayout::CageLayout(const MatrixX3d& CV, const MatrixX3i& CF) {
   const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
-  np = (nt + kLanes - 1) / kLanes * kLanes;
+  np = padded_triangles(nt);
   cx.resize(nc), cy.resize(nc), cz.resize(nc);
   for (int j = 0; j < nc; ++j) cx[j] = CV(j, 0), cy[j] = CV(j, 1), cz[j] = CV(j, 2);
   f0.resize(nt), f1.resize(nt), f2.resize(nt);
-  start.assign(nc + 1, 0);
-  for (int t = 0; t < nt; ++t) {
-    f0[t] = CF(t, 0), f1[t] = CF(t, 1), f2[t] = CF(t, 2);
-    for (int i = 0; i < 3; ++i) ++start[CF(t, i) + 1];
-  }
-  for (int j = 0; j < nc; ++j) start[j + 1] += start[j];
-  corner.resize(3 * size_t(nt));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int i = 0; i < 3; ++i)
-    for (int t = 0; t < nt; ++t) corner[fill[CF(t, i)]++] = i * np + t;
+  for (int t = 0; t < nt; ++t) f0[t] = CF(t, 0), f1[t] = CF(t, 1), f2[t] = CF(t, 2);
+  corners = CornerIndex(CF, nc, np);
 }
 
 // Per-thread scratch for the vectorised evaluation.
@@ -297,14 +287,7 @@ bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps
       return false;
     }
   }
-  double total = 0.0;
-  const int *start = cage.start.data(), *corner = cage.corner.data();
-  for (int j = 0; j < nc; ++j) {
-    double sum = 0.0;
-    for (int k = start[j]; k < start[j + 1]; ++k) sum += w0[corner[k]];
-    w[j] = sum;
-    total += sum;
-  }
+  const double total = cage.corners.sum(w0, w);
   const double inv_total = 1.0 / total;
 #pragma omp simd
   for (int j = 0; j < nc; ++j) w[j] *= inv_total;
