@@ -97,6 +97,7 @@ int run_deform(const DeformArgs& a) {
     if (!binding.warnings.empty()) j["warnings"] = binding.warnings;
     j["threads"] = omp_get_max_threads();
     if (binding.dense.size() > 0) j["weights"] = "dense";
+    else if (!binding.separable.empty()) j["weights"] = "separable";
     else j["weights_nonzeros"] = binding.sparse.nonZeros();
     std::cout << j.dump() << std::endl;
   }

@@ -53,13 +53,56 @@ const Deformer* find_deformer(std::string_view name) {
   return nullptr;
 }
 
+namespace {
+
+// f(v, column, weight) for every stored weight of row v of separable weights.
+template <class F>
+void for_separable_row(const SeparableWeights& s, int v, F&& f) {
+  const int* b = s.base.data() + 3 * static_cast<std::ptrdiff_t>(v);
+  if (b[0] < 0) return;
+  const float* wx = s.w.data() + static_cast<std::ptrdiff_t>(v) * s.stride();
+  const float* wy = wx + s.support[0];
+  const float* wz = wy + s.support[1];
+  for (int k = 0; k < s.support[2]; ++k)
+    for (int j = 0; j < s.support[1]; ++j) {
+      const int row = b[0] + s.points[0] * ((b[1] + j) + s.points[1] * (b[2] + k));
+      const float wjk = wy[j] * wz[k];
+      for (int i = 0; i < s.support[0]; ++i) f(v, row + i, wx[i] * wjk);
+    }
+}
+
+}  // namespace
+
 MatrixXdR Binding::weights() const {
   if (dense.size() > 0) return dense.cast<double>();
   MatrixXdR W = MatrixXdR::Zero(num_vertices, num_controls);
   for (int r = 0; r < sparse.outerSize(); ++r)
     for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(sparse, r); it; ++it)
       W(r, it.col()) = it.value();
+  if (!separable.empty())
+    for (int v = 0; v < num_vertices; ++v)
+      for_separable_row(separable, v, [&](int r, int c, float w) { W(r, c) += w; });
   return W;
+}
+
+std::vector<float> Binding::weight_sums(const std::vector<int>& cols) const {
+  std::vector<float> out(num_vertices, 0.0f);
+  std::vector<char> chosen(num_controls, 0);
+  for (int c : cols)
+    if (c >= 0 && c < num_controls) chosen[c] = 1;
+  if (dense.size() > 0) {
+    for (int v = 0; v < num_vertices; ++v)
+      for (int c : cols) out[v] += dense(v, c);
+  }
+  for (int r = 0; r < sparse.outerSize(); ++r)
+    for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(sparse, r); it; ++it)
+      if (chosen[it.col()]) out[r] += it.value();
+  if (!separable.empty())
+    for (int v = 0; v < num_vertices; ++v)
+      for_separable_row(separable, v, [&](int r, int c, float w) {
+        if (chosen[c]) out[r] += w;
+      });
+  return out;
 }
 
 namespace {
@@ -142,16 +185,43 @@ inline void dense_row(const float* w, int c, const float* px, const float* py, c
   ox += sx, oy += sy, oz += sz;
 }
 
+// Row v of separable weights times the points pts (#C, padded to 4 floats),
+// nested as sum_k wz_k sum_j wy_j sum_i wx_i p_ijk. S: the support on every
+// axis when known at compile time (4: the cubic B-spline), 0 otherwise.
+template <int S>
+Eigen::Vector4f separable_row(const SeparableWeights& s, std::ptrdiff_t v, const Eigen::Vector4f* pts) {
+  const int* b = s.base.data() + 3 * v;
+  if (b[0] < 0) return Eigen::Vector4f::Zero();
+  const int sx = S ? S : s.support[0], sy = S ? S : s.support[1], sz = S ? S : s.support[2];
+  const float* wx = s.w.data() + v * s.stride();
+  const float* wy = wx + sx;
+  const float* wz = wy + sy;
+  Eigen::Vector4f acc = Eigen::Vector4f::Zero();
+  for (int k = 0; k < sz; ++k) {
+    Eigen::Vector4f ak = Eigen::Vector4f::Zero();
+    for (int j = 0; j < sy; ++j) {
+      const Eigen::Vector4f* p = pts + b[0] + s.points[0] * ((b[1] + j) + s.points[1] * (b[2] + k));
+      Eigen::Vector4f aj = wx[0] * p[0];
+      for (int i = 1; i < sx; ++i) aj += wx[i] * p[i];
+      ak += wy[j] * aj;
+    }
+    acc += wz[k] * ak;
+  }
+  return acc;
+}
+
 // The per-frame kernel, one pass over the rows: sink(v, W_v dC + Psi_v dN)
 // with W dense or sparse (row-major #V by #C, dC #C by 3) and Psi dense
 // (#V by #T, dN #T by 3) or absent. Run as oneTBB tasks when large.
 void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eigen::RowMajor>& Ws,
-                const MatrixX3f& dC, const MatrixXfR& Psi, const MatrixX3f& dN, RowSink sink) {
+                const SeparableWeights& sep, const MatrixX3f& dC, const MatrixXfR& Psi,
+                const MatrixX3f& dN, RowSink sink) {
   const DenseTerm wd(Wd, dC);
   const DenseTerm psi(Psi, dN);
   const bool sparse = Wd.size() == 0 && Ws.nonZeros() > 0;
+  const bool separable = Wd.size() == 0 && !sparse && !sep.empty();
   std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> c4;
-  if (sparse) {
+  if (sparse || separable) {
     // Points padded to 4 floats: each nonzero is one aligned 16-byte load
     // and one 4-wide multiply-add instead of three scalar gathers.
     c4.resize(dC.rows());
@@ -167,7 +237,11 @@ void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eig
   const float* pw = psi.w;
   const int pc = psi.cols;
   const float *qx = psi.x.data(), *qy = psi.y.data(), *qz = psi.z.data();
-  const double work = (w ? double(n) * wc : 4.0 * Ws.nonZeros()) + (pw ? double(n) * pc : 0.0);
+  const SeparableWeights* sw = separable ? &sep : nullptr;
+  const bool cubic = sw && sw->support[0] == 4 && sw->support[1] == 4 && sw->support[2] == 4;
+  const double per_row = sw ? 4.0 * sw->support[0] * sw->support[1] * sw->support[2] : 0.0;
+  const double work =
+      (w ? double(n) * wc : sw ? n * per_row : 4.0 * Ws.nonZeros()) + (pw ? double(n) * pc : 0.0);
   for_rows(n, work, [=](int begin, int end) {
     for (std::ptrdiff_t v = begin; v < end; ++v) {
       float x = 0.f, y = 0.f, z = 0.f;
@@ -176,6 +250,9 @@ void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eig
       } else if (outer) {
         Eigen::Vector4f acc = Eigen::Vector4f::Zero();
         for (int k = outer[v]; k < outer[v + 1]; ++k) acc += val[k] * pts[inner[k]];
+        x = acc[0], y = acc[1], z = acc[2];
+      } else if (sw) {
+        const Eigen::Vector4f acc = cubic ? separable_row<4>(*sw, v, pts) : separable_row<0>(*sw, v, pts);
         x = acc[0], y = acc[1], z = acc[2];
       }
       if (pw) dense_row(pw, pc, qx, qy, qz, v, x, y, z);
@@ -190,7 +267,7 @@ void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out) 
   out.resize(W.rows(), 3);
   RowSink sink;
   sink.f = out.data();
-  apply_rows(static_cast<int>(W.rows()), W, {}, C, {}, {}, sink);
+  apply_rows(static_cast<int>(W.rows()), W, {}, {}, C, {}, {}, sink);
 }
 
 Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions& options,
@@ -235,7 +312,7 @@ void apply_binding(const Deformer& method, const Binding& b, const Control& pose
   const MatrixX3f dC = (posed.points - b.rest.points).cast<float>();
   MatrixX3f dN;
   if (b.psi.size() > 0) dN = method.normal_terms(b, posed).cast<float>();
-  apply_rows(b.num_vertices, b.dense, b.sparse, dC, b.psi, dN, sink);
+  apply_rows(b.num_vertices, b.dense, b.sparse, b.separable, dC, b.psi, dN, sink);
 }
 
 }  // namespace

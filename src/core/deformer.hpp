@@ -3,6 +3,7 @@
 // methods/, and a registry instead of a switch. bind() is slow, runs on a
 // worker thread and is cancellable; deform() runs every frame.
 #include <Eigen/SparseCore>
+#include <array>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "core/control.hpp"
+#include "core/huge_pages.hpp"
 #include "core/mesh.hpp"
 #include "core/progress.hpp"
 
@@ -21,6 +23,22 @@ struct BindOptions {
   std::string basis = "bernstein";  // ffd: "bernstein" or "bspline"
   double prune_threshold = 1e-5;    // harmonic: weights below are dropped, rows renormalised
   int threads = 0;                  // 0: all cores
+};
+
+// Tensor-product weights, as the FFD bases give them, stored per axis: for
+// vertex v with first indices b = base[3v .. 3v+2] (b[0] < 0: a zero row),
+//   W(v, i + P0 (j + P1 k)) = wx[i - b0] wy[j - b1] wz[k - b2]
+// for i in [b0, b0 + support[0]) and likewise j, k, with P = points (lattice
+// points per axis, i fastest) and the 1-D weights of row v at
+// w[v·stride .. ]: support[0] of x, then y, then z. 4·(stride + 3) bytes a
+// row instead of 8 per nonzero (a cubic B-spline row has 64).
+struct SeparableWeights {
+  std::array<int, 3> points{0, 0, 0};
+  std::array<int, 3> support{0, 0, 0};
+  PopulatedVector<int> base;  // #V by 3
+  PopulatedVector<float> w;   // #V by stride
+  int stride() const { return support[0] + support[1] + support[2]; }
+  bool empty() const { return w.empty(); }
 };
 
 // The result of a bind. Deformed positions are the rest positions plus a
@@ -38,6 +56,7 @@ struct Binding {
   int num_controls = 0;
   MatrixXfR dense;                                // #V by #C, or empty
   Eigen::SparseMatrix<float, Eigen::RowMajor> sparse;  // #V by #C, or empty
+  SeparableWeights separable;                     // W as tensor products (FFD), or empty
   MatrixXfR psi;                                  // #V by #T (Green), or empty
   Control rest;                                   // the rest control bound to
   MatrixX3d rest_vertices;                        // V_rest, #V by 3 (set by Deformer::bind)
@@ -54,6 +73,9 @@ struct Binding {
   bool is_sparse() const { return dense.size() == 0 && sparse.nonZeros() > 0; }
   // The weight matrix as dense double (#V by #C), for export and tests.
   MatrixXdR weights() const;
+  // For each vertex, the sum of its weights over the control points cols
+  // (the weight view: how much a selection moves each vertex); #V entries.
+  std::vector<float> weight_sums(const std::vector<int>& cols) const;
 };
 
 class Deformer {

@@ -516,20 +516,10 @@ void App::upload() {
     std::vector<float> w(n, 0.0f);
     const ControlState& c = bound_control();
     if (binding_usable()) {
-      const Binding& b = *bind_.binding();
       std::vector<int> sel;
       for (int i = 0; i < c.size(); ++i)
         if (c.selected[i]) sel.push_back(i);
-      if (b.dense.size() > 0) {
-        for (int v = 0; v < n; ++v)
-          for (int s : sel) w[v] += b.dense(v, s);
-      } else if (b.sparse.nonZeros() > 0) {
-        std::vector<char> is_sel(c.size(), 0);
-        for (int s : sel) is_sel[s] = 1;
-        for (int r = 0; r < b.sparse.outerSize(); ++r)
-          for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(b.sparse, r); it; ++it)
-            if (is_sel[it.col()]) w[r] += it.value();
-      }
+      w = bind_.binding()->weight_sums(sel);
     }
     float lo = 0, hi = 0;
     for (float x : w) {

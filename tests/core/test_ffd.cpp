@@ -97,16 +97,49 @@ TEST(Ffd, BernsteinWeightsAreNonNegativeAndDense) {
   }
 }
 
-TEST(Ffd, BSplineHasAtMost64WeightsStoredSparse) {
+TEST(Ffd, BSplineHasAtMost64WeightsStoredPerAxis) {
   const MatrixX3d X = random_points(1000, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1));
   const cd::LatticeSpec spec = cd::fit_lattice(X, {8, 8, 8});
   cd::Binding b;
   const cd::Control rest = cd::make_lattice(spec);
   ffd_deform(point_mesh(X), rest, rest.points, "bspline", &b);
-  EXPECT_TRUE(b.is_sparse());
   EXPECT_EQ(b.dense.size(), 0);
-  for (int r = 0; r < b.sparse.rows(); ++r) EXPECT_LE(b.sparse.row(r).nonZeros(), 64);
-  EXPECT_GT(b.sparse.nonZeros(), 0);
+  ASSERT_FALSE(b.separable.empty());
+  EXPECT_EQ(b.separable.stride(), 12);  // 4 weights per axis: 12 floats a row, not 64 pairs
+  const cd::MatrixXdR W = b.weights();
+  for (int r = 0; r < W.rows(); ++r) EXPECT_LE((W.row(r).array() != 0.0).count(), 64);
+}
+
+// The stored binding, expanded, is the weight matrix assembled point by point
+// from the 1-D bases (ffd_weights), zero rows outside included; the per-frame
+// product equals that matrix times the displacement, formed here in double;
+// and the weight view's sums over a selection are its column sums.
+TEST_P(FfdBases, StoredWeightsAreTheAssembledMatrixAndDeformIsItsProduct) {
+  // Points inside and up to 20% beyond a non-cubic lattice, so rows at the
+  // borders (folded B-spline weights) and outside rows both occur.
+  const MatrixX3d X = random_points(3000, Eigen::Vector3d(-0.2, -0.2, -0.2), Eigen::Vector3d(1.2, 1.2, 1.2));
+  const MatrixX3d inner = random_points(200, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1), 11);
+  cd::LatticeSpec spec = cd::fit_lattice(inner, {5, 3, 6});
+  const cd::Control rest = cd::make_lattice(spec);
+  std::vector<char> outside;
+  const auto ref = cd::ffd_weights(X, spec, GetParam() == "bspline" ? cd::FfdBasis::BSpline : cd::FfdBasis::Bernstein, &outside);
+  ASSERT_GT(std::count(outside.begin(), outside.end(), 1), 100);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  MatrixX3d posed = rest.points;
+  for (int i = 0; i < posed.rows(); ++i)
+    for (int a = 0; a < 3; ++a) posed(i, a) += u(rng);
+  cd::Binding b;
+  const MatrixX3d P = ffd_deform(point_mesh(X), rest, posed, GetParam(), &b);
+  const cd::MatrixXdR W = b.weights();
+  const Eigen::MatrixXd R = Eigen::MatrixXd(ref);
+  EXPECT_LT((W - R).cwiseAbs().maxCoeff(), 1e-6);
+  const MatrixX3d expect = X + R * (posed - rest.points);
+  EXPECT_LT((P - expect).cwiseAbs().maxCoeff(), 1e-5);
+  const std::vector<int> sel = {0, 7, static_cast<int>(posed.rows()) - 1};
+  const std::vector<float> sums = b.weight_sums(sel);
+  ASSERT_EQ(sums.size(), size_t(X.rows()));
+  for (int v = 0; v < X.rows(); ++v) EXPECT_NEAR(sums[v], R(v, 0) + R(v, 7) + R(v, sel[2]), 1e-6);
 }
 
 // Moving one B-spline control point moves exactly the vertices inside its

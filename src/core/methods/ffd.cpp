@@ -10,8 +10,6 @@
 
 #include "core/errors.hpp"
 #include "core/huge_pages.hpp"
-#include "core/weight_storage.hpp"
-#include "core/memory_budget.hpp"
 #include "core/lattice.hpp"
 
 namespace cd {
@@ -19,9 +17,6 @@ namespace cd {
 namespace {
 
 constexpr int kMaxCells1d = kMaxLatticeCells + 1;  // 1-D weights per axis, at most
-
-// Memory a bind may allocate (core/memory_budget.hpp).
-double memory_budget_bytes() { return memory_budget(); }
 
 // Local lattice coordinates of x in [0,1]^3; returns false when outside.
 bool local_coords(const LatticeSpec& spec, const Eigen::Vector3d& x, Eigen::Vector3d& t) {
@@ -78,80 +73,44 @@ class FfdDeformer final : public Deformer {
     Binding b;
     progress.set_stage("computing FFD weights");
     progress.set(0.0);
-
-    if (basis == FfdBasis::Bernstein) {
-      const double bytes = 4.0 * nv * nc;
-      if (bytes > memory_budget_bytes())
-        throw SolverError("Bernstein FFD weights for " + std::to_string(nv) + " vertices and " +
-                          std::to_string(nc) + " lattice points need " +
-                          std::to_string(static_cast<long long>(bytes / 1e6)) +
-                          " MB, more than this machine allows; use fewer cells or --basis "
-                          "bspline.");
+    // Stored per axis (SeparableWeights): the d+1 Bernstein weights of each
+    // axis, or the <= 4 B-spline weights from the row's first index on.
+    SeparableWeights& sw = b.separable;
+    for (int a = 0; a < 3; ++a) {
+      sw.points[a] = spec.dims[a] + 1;
+      sw.support[a] = basis == FfdBasis::Bernstein ? sw.points[a] : std::min(4, sw.points[a]);
     }
+    const int stride = sw.stride();
+    sw.base.resize(3 * static_cast<size_t>(nv));
+    sw.w.resize(static_cast<size_t>(nv) * stride);
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const int chunk = 4096;
     const int nchunks = (nv + chunk - 1) / chunk;
     std::vector<char> inside(nv);  // the point lies in the lattice's box
-    // CSR row starts (B-spline): a counting pass over the 1-D supports, so
-    // the threads write each row straight into its final place.
-    Eigen::SparseMatrix<float, Eigen::RowMajor>& S = b.sparse;
-    std::vector<int> start(basis == FfdBasis::BSpline ? nv + 1 : 0, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < nv; ++v) {
-      Eigen::Vector3d t;
-      inside[v] = local_coords(spec, mesh.V.row(v).transpose(), t);
-      if (basis == FfdBasis::BSpline && inside[v]) {
-        int idx[kMaxCells1d], n = 1;
-        double w[kMaxCells1d];
-        for (int a = 0; a < 3; ++a) n *= ffd_basis_1d(basis, spec.dims[a], t[a], idx, w);
-        start[v + 1] = n;
-      }
-    }
-    if (basis == FfdBasis::Bernstein) {
-      b.dense = take_weight_matrix(nv, nc);
-    } else {
-      for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
-      S.resize(nv, nc);
-      S.resizeNonZeros(start[nv]);
-      populate_pages(S.innerIndexPtr(), sizeof(int) * start[nv]);
-      populate_pages(S.valuePtr(), sizeof(float) * start[nv]);
-      std::copy(start.begin(), start.end(), S.outerIndexPtr());
-    }
     std::atomic<int> done{0};
-#pragma omp parallel num_threads(threads)
-    {
-      std::vector<int> bcol(static_cast<size_t>(nc));
-      std::vector<double> bval(static_cast<size_t>(nc));
-#pragma omp for schedule(dynamic, 1)
-      for (int ch = 0; ch < nchunks; ++ch) {
-        if (progress.cancelled()) continue;
-        for (int v = ch * chunk; v < std::min(nv, (ch + 1) * chunk); ++v) {
-          Eigen::Vector3d t;
-          local_coords(spec, mesh.V.row(v).transpose(), t);
-          if (basis == FfdBasis::Bernstein) {
-            // Every weight of an inside row is written (the Bernstein
-            // support is the whole lattice); an outside row is zero.
-            float* row = b.dense.data() + static_cast<std::ptrdiff_t>(v) * nc;
-            if (!inside[v]) {
-              std::fill(row, row + nc, 0.f);
-              continue;
-            }
-            const int n = point_weights(spec, basis, t, bcol.data(), bval.data());
-            for (int q = 0; q < n; ++q) row[bcol[q]] = static_cast<float>(bval[q]);
-          } else if (inside[v]) {
-            // The columns of one row are distinct and increasing (tensor
-            // product of increasing 1-D indices, x fastest).
-            const int n = point_weights(spec, basis, t, bcol.data(), bval.data());
-            int* col = S.innerIndexPtr() + start[v];
-            float* val = S.valuePtr() + start[v];
-            for (int q = 0; q < n; ++q) {
-              col[q] = bcol[q];
-              val[q] = static_cast<float>(bval[q]);
-            }
-          }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int ch = 0; ch < nchunks; ++ch) {
+      if (progress.cancelled()) continue;
+      for (int v = ch * chunk; v < std::min(nv, (ch + 1) * chunk); ++v) {
+        Eigen::Vector3d t;
+        inside[v] = local_coords(spec, mesh.V.row(v).transpose(), t);
+        int* base = sw.base.data() + 3 * static_cast<std::ptrdiff_t>(v);
+        float* out = sw.w.data() + static_cast<std::ptrdiff_t>(v) * stride;
+        std::fill(out, out + stride, 0.f);
+        if (!inside[v]) {
+          base[0] = base[1] = base[2] = -1;
+          continue;
         }
-        progress.set(0.95 * done.fetch_add(1, std::memory_order_relaxed) / nchunks);
+        for (int a = 0; a < 3; ++a) {
+          int idx[kMaxCells1d];
+          double w[kMaxCells1d];
+          const int n = ffd_basis_1d(basis, spec.dims[a], t[a], idx, w);
+          base[a] = std::min(idx[0], sw.points[a] - sw.support[a]);
+          for (int q = 0; q < n; ++q) out[idx[q] - base[a]] = static_cast<float>(w[q]);
+          out += sw.support[a];
+        }
       }
+      progress.set(0.95 * done.fetch_add(1, std::memory_order_relaxed) / nchunks);
     }
     progress.check();
     b.outside = static_cast<int>(std::count(inside.begin(), inside.end(), 0));

@@ -3,13 +3,15 @@
 // Geometric Models", SIGGRAPH 1986) with two bases over an axis-aligned
 // lattice (LatticeSpec, points i fastest):
 //  - Bernstein: q = sum_ijk b_i^l(s) b_j^m(t) b_k^n(u) g_ijk, the notes'
-//    formula; every point of the lattice influences every vertex (dense W).
+//    formula; every point of the lattice influences every vertex.
 //  - Uniform cubic B-spline (Blender's default lattice): each vertex depends on
-//    the 4x4x4 control points around its cell (<= 64 weights, sparse W). The
+//    the 4x4x4 control points around its cell (<= 64 weights). The
 //    missing points beyond the lattice's faces are extrapolated linearly
 //    (g_-1 = 2 g_0 - g_1), which keeps the rest lattice an identity and affine
 //    maps exact; their weights are folded onto g_0, g_1 (so some are negative).
 // Vertices outside the lattice box are not moved: zero row, offset = rest.
+// A binding stores W per axis (Binding::separable: 3 (d+1) or 12 floats a
+// vertex), and the per-frame kernel forms the tensor products.
 #include <string>
 
 #include "core/deformer.hpp"
