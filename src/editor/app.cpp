@@ -26,62 +26,7 @@
 namespace cd::editor {
 namespace fs = std::filesystem;
 
-const std::vector<ModeInfo>& modes() {
-  static const std::vector<ModeInfo> m = {
-      {Mode::Ffd, "ffd", "FFD lattice", "1"},
-      {Mode::Mvc, "mvc", "Mean value (MVC)", "2"},
-      {Mode::Harmonic, "harmonic", "Harmonic", "3"},
-      {Mode::Green, "green", "Green", "4"},
-      {Mode::VectorField, "vfield", "Vector field", "5"},
-      {Mode::Qmvc, "qmvc", "Quad mean value (QMVC)", "6"},
-      // Keys 1-6 index this list; the methods below have no key.
-      {Mode::Qgc, "qgc", "Quad Green (QGC)", ""},
-      {Mode::Wachspress, "wachspress", "Wachspress (convex)", ""},
-      {Mode::Biharmonic, "biharmonic", "Biharmonic (Thiery et al.)", ""},
-      {Mode::BiharmonicExact, "biharmonic_exact", "Biharmonic, exact normals", ""},
-  };
-  return m;
-}
-const ModeInfo& mode_info(Mode mode) {
-  for (const auto& m : modes())
-    if (m.mode == mode) return m;
-  return modes()[1];
-}
-
-int ControlState::num_selected() const {
-  return static_cast<int>(std::count(selected.begin(), selected.end(), char(1)));
-}
-
 namespace {
-
-// Cage edges to draw: every edge but the diagonals of flat quads (edges whose
-// two triangles are coplanar at rest), so a quad cage reads as quads.
-std::vector<std::pair<int, int>> cage_edges(const MatrixX3d& V, const MatrixX3i& F) {
-  std::vector<std::tuple<int, int, int>> e;  // (a, b, face)
-  e.reserve(static_cast<size_t>(F.rows()) * 3);
-  for (int f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (a > b) std::swap(a, b);
-      e.emplace_back(a, b, f);
-    }
-  std::sort(e.begin(), e.end());
-  auto normal = [&](int f) {
-    const Eigen::Vector3d p0 = V.row(F(f, 0)), p1 = V.row(F(f, 1)), p2 = V.row(F(f, 2));
-    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
-    const double l = n.norm();
-    return l > 0 ? Eigen::Vector3d(n / l) : n;
-  };
-  std::vector<std::pair<int, int>> out;
-  for (size_t i = 0; i < e.size();) {
-    size_t j = i;
-    while (j < e.size() && std::get<0>(e[j]) == std::get<0>(e[i]) && std::get<1>(e[j]) == std::get<1>(e[i])) ++j;
-    const bool flat = (j - i == 2) && normal(std::get<2>(e[i])).dot(normal(std::get<2>(e[i + 1]))) > 1.0 - 1e-9;
-    if (!flat) out.emplace_back(std::get<0>(e[i]), std::get<1>(e[i]));
-    i = j;
-  }
-  return out;
-}
 
 bool is_lattice_file(const std::string& path) {
   std::ifstream in(path);
@@ -169,9 +114,9 @@ void App::open_files(const std::string& mesh_path, const std::string& cage_path)
 }
 
 void App::open_cage(const std::string& path) {
-  if (!scene_.mesh) throw InvalidInput("open a mesh before its cage (" + path + ").");
+  if (!doc_.mesh) throw InvalidInput("open a mesh before its cage (" + path + ").");
   loader_label_ = "Loading cage " + fs::path(path).filename().string();
-  auto mesh = scene_.mesh;
+  auto mesh = doc_.mesh;
   loader_.start([path, mesh](Progress& progress) {
     LoadedScene out;
     progress.set_stage("checking " + fs::path(path).filename().string());
@@ -194,7 +139,7 @@ void App::open_cage(const std::string& path) {
 
 void App::open_any(const std::string& path) {
   if (fs::path(path).extension() == ".json") act("Open", [&] { open_session(path, false); });
-  else if (!scene_.mesh) act("Open", [&] { open_files(path, ""); });
+  else if (!doc_.mesh) act("Open", [&] { open_files(path, ""); });
   else ui_.dropped_path = path;
 }
 
@@ -208,6 +153,7 @@ void App::open_pose(const std::string& path) {
                        "; a pose is the same cage or lattice with its points moved.");
   const MatrixX3d before = c.posed;
   c.posed = V;
+  doc_.touch();
   push_edit(before, "Load pose");
   control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
@@ -226,8 +172,7 @@ void App::install_loaded(LoadedScene& loaded) {
     locals_apply_session(Session{});  // local cages belong to their mesh
     lv_.kept_falloff = 0.0;
     history_.clear();
-    scene_.mesh = loaded.mesh;
-    scene_.mesh_name = fs::path(loaded.mesh->path).filename().string();
+    doc_.set_mesh(loaded.mesh, fs::path(loaded.mesh->path).filename().string());
     scene_.origin.o = bounding_box(loaded.mesh->V).center().transpose();
     scene_.deformed = scene_.origin.local(loaded.mesh->V);
     update_normals();
@@ -239,22 +184,17 @@ void App::install_loaded(LoadedScene& loaded) {
   }
   if (loaded.control) {
     if (loaded.control_is_lattice) {
-      auto& L = scene_.lattice;
-      L.rest = loaded.control;
-      L.posed = loaded.control->points;
-      L.edges = lattice_edges(*loaded.control->lattice);
-      L.selected.assign(L.size(), 0);
-      L.version++;
-      L.source = loaded.control_source;
-      for (int k = 0; k < 3; ++k) ui_.lattice_dims[k] = loaded.control->lattice->dims[k];
-      ui_.mode = Mode::Ffd;
+      doc_.set_control(Which::Lattice, loaded.control, lattice_edges(*loaded.control->lattice),
+                       loaded.control_source);
+      doc_.set_lattice_dims(loaded.control->lattice->dims);
+      doc_.set_mode(Mode::Ffd);
       control_topology_dirty_ = true;
     } else {
       set_cage(loaded.control, loaded.control_source);
-      if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField) {
+      if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) {
         if (!options_.method.empty() && options_.method != "ffd") {
         } else {
-          ui_.mode = Mode::Mvc;
+          doc_.set_mode(Mode::Mvc);
         }
       }
     }
@@ -262,23 +202,18 @@ void App::install_loaded(LoadedScene& loaded) {
     // no cage: offer one at once; the method stays as it is until the user
     // picks (a lattice at once only when FFD is the method asked for)
     ui_.prompt_no_cage = true;
-    if (ui_.mode == Mode::Ffd) make_lattice(false);
+    if (doc_.mode == Mode::Ffd) make_lattice(false);
   }
   deform_dirty_ = true;
   state_dirty_ = true;
   overlay_dirty_ = true;
-  if (ui_.mode == Mode::VectorField) vf_enter();
+  if (doc_.mode == Mode::VectorField) vf_enter();
   if (ui_.auto_bind) request_bind();
 }
 
 void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
-  auto& C = scene_.cage;
-  C.rest = std::move(cage);
-  C.posed = C.rest->points;
-  C.edges = C.rest->num_quads() > 0 ? polygon_edges(*C.rest) : cage_edges(C.rest->points, C.rest->faces);
-  C.selected.assign(C.size(), 0);
-  C.version++;
-  C.source = std::move(source);
+  auto edges = cage_edges(*cage);
+  doc_.set_control(Which::Cage, std::move(cage), std::move(edges), std::move(source));
   // edits of the old cage no longer apply
   history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
   control_topology_dirty_ = true;
@@ -287,19 +222,19 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
 }
 
 void App::make_box_cage_action() {
-  if (!scene_.mesh) throw InvalidInput("open a mesh first; the box cage is built around it.");
-  const Box b = bounding_box(scene_.mesh->V);
+  if (!doc_.mesh) throw InvalidInput("open a mesh first; the box cage is built around it.");
+  const Box b = bounding_box(doc_.mesh->V);
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.05 * b.diagonal());
   set_cage(std::make_shared<Control>(make_box_cage(b.min - pad, b.max + pad, 2)), "box cage");
-  if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField) ui_.mode = Mode::Mvc;
+  if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) doc_.set_mode(Mode::Mvc);
   if (ui_.auto_bind) request_bind();
 }
 
 void App::make_lattice(bool keep_pose) {
-  if (!scene_.mesh) return;
-  std::array<int, 3> dims{ui_.lattice_dims[0], ui_.lattice_dims[1], ui_.lattice_dims[2]};
-  const LatticeSpec spec = fit_lattice(scene_.mesh->V, dims, ui_.lattice_padding);
-  auto& L = scene_.lattice;
+  if (!doc_.mesh) return;
+  std::array<int, 3> dims{doc_.lattice_dims[0], doc_.lattice_dims[1], doc_.lattice_dims[2]};
+  const LatticeSpec spec = fit_lattice(doc_.mesh->V, dims, doc_.lattice_padding);
+  auto& L = doc_.lattice;
   const bool same = keep_pose && L.valid() && L.rest->lattice && L.rest->lattice->dims == spec.dims;
   auto rest = std::make_shared<Control>(cd::make_lattice(spec));
   L.rest = rest;
@@ -312,20 +247,21 @@ void App::make_lattice(bool keep_pose) {
   L.edges = lattice_edges(spec);
   L.version++;
   L.source = "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
+  doc_.touch();
   control_topology_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
 }
 
 void App::set_mode(Mode m) {
-  if (m == ui_.mode) return;
-  if (m == Mode::VectorField) vf_under_ = ui_.mode;  // the strokes go on top of this mode's deformation
-  ui_.mode = m;
+  if (m == doc_.mode) return;
+  if (m == Mode::VectorField) vf_under_ = doc_.mode;  // the strokes go on top of this mode's deformation
+  doc_.set_mode(m);
   overlay_dirty_ = true;
   ls_upload();  // the level-set surface shows in the vector-field mode only
   if (m == Mode::VectorField) vf_enter();
-  if (m == Mode::Ffd && !scene_.lattice.valid()) make_lattice(false);
-  if (m != Mode::Ffd && m != Mode::VectorField && !scene_.cage.valid() && scene_.mesh) ui_.prompt_no_cage = true;
+  if (m == Mode::Ffd && !doc_.lattice.valid()) make_lattice(false);
+  if (m != Mode::Ffd && m != Mode::VectorField && !doc_.cage.valid() && doc_.mesh) ui_.prompt_no_cage = true;
   control_topology_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -339,8 +275,8 @@ void App::cancel_bind() { bind_.cancel(); }
 void App::request_bind() {
   // in vector-field mode: the control under the strokes, unless its binding
   // is already there (the strokes then start from its pose)
-  const bool vf = ui_.mode == Mode::VectorField;
-  const Mode m = vf ? vf_under_ : ui_.mode;
+  const bool vf = doc_.mode == Mode::VectorField;
+  const Mode m = vf ? vf_under_ : doc_.mode;
   if (vf && (m == Mode::VectorField || binding_fits(bound_control(), bound_which()))) return;
   const Deformer* d = find_deformer(mode_info(m).method);
   if (!d) {
@@ -349,23 +285,23 @@ void App::request_bind() {
     return;
   }
   const ControlState& c = bound_control();
-  if (!scene_.mesh || !c.valid()) return;
+  if (!doc_.mesh || !c.valid()) return;
   BindOptions opt;
-  opt.grid = ui_.grid;
-  opt.basis = ui_.basis == 0 ? "bernstein" : "bspline";
+  opt.grid = doc_.grid;
+  opt.basis = doc_.basis == 0 ? "bernstein" : "bspline";
   // every core: the worker runs at the lowest priority, so the UI thread
   // (and the GL driver's threads) still get the CPU the moment they need it,
   // and the loop sleeps while nothing changes
   opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  bind_.start(d, scene_.mesh, c.rest, opt, {bound_which(), c.version, m == Mode::Harmonic ? opt.grid : 0});
+  bind_.start(d, doc_.mesh, c.rest, opt, {bound_which(), c.version, m == Mode::Harmonic ? opt.grid : 0});
 }
 
 bool App::binding_fits(const ControlState& c, Which which) const {
-  return bind_.fits(c, which, scene_.mesh ? scene_.mesh->num_vertices() : -1);
+  return bind_.fits(c, which, doc_.mesh ? doc_.mesh->num_vertices() : -1);
 }
 
 bool App::binding_usable() const {
-  return ui_.mode != Mode::VectorField && binding_fits(bound_control(), bound_which());
+  return doc_.mode != Mode::VectorField && binding_fits(bound_control(), bound_which());
 }
 
 template <class Matrix>
@@ -422,28 +358,28 @@ void App::update_deformation() {
   levels_frame();
   locals_frame();
   outside_frame();
-  if (!deform_dirty_ || !scene_.mesh) return;
+  if (!deform_dirty_ || !doc_.mesh) return;
   deform_dirty_ = false;
   const auto t0 = glfwGetTime();
   try {
     MatrixX3d P;
-    if (ui_.mode != Mode::VectorField && stack_usable() && deform_mesh(P)) {
+    if (doc_.mode != Mode::VectorField && stack_usable() && deform_mesh(P)) {
       scene_.deformed = scene_.origin.local(P);
     } else if (binding_usable()) {
       deform_bound(bound_control(), scene_.deformed);
-    } else if (ui_.mode == Mode::VectorField) {
+    } else if (doc_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
-      scene_.deformed = scene_.origin.local(scene_.vf_positions.rows() == scene_.mesh->num_vertices()
+      scene_.deformed = scene_.origin.local(scene_.vf_positions.rows() == doc_.mesh->num_vertices()
                                                 ? scene_.vf_positions
-                                                : scene_.mesh->V);
+                                                : doc_.mesh->V);
     } else {
-      scene_.deformed = scene_.origin.local(scene_.mesh->V);
+      scene_.deformed = scene_.origin.local(doc_.mesh->V);
     }
     deformed_layered_ = false;
     ++layer_gen_;
     // the strokes on top, unless the user is dragging the gizmo or playing
     // (replaying strokes every frame would cost the frame rate)
-    if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && ui_.drag != UiState::Drag::Gizmo &&
+    if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && ui_.drag != UiState::Drag::Gizmo &&
         !wf_.playing)
       start_layering();
     const double t1 = glfwGetTime();
@@ -458,9 +394,9 @@ void App::update_deformation() {
 }
 
 void App::update_normals() {
-  if (normals_mesh_ != scene_.mesh) {
-    normals_.set_topology(scene_.mesh->F, scene_.mesh->num_vertices());
-    normals_mesh_ = scene_.mesh;
+  if (normals_mesh_ != doc_.mesh) {
+    normals_.set_topology(doc_.mesh->F, doc_.mesh->num_vertices());
+    normals_mesh_ = doc_.mesh;
   }
   normals_.compute(scene_.deformed, scene_.normals);
 }
@@ -469,7 +405,7 @@ void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
   if (!deform_mesh(P)) P = scene_.origin.world(scene_.deformed);
-  std::vector<VfStroke> strokes = scene_.vf_strokes;
+  std::vector<VfStroke> strokes = doc_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
         apply_strokes(P, strokes, &progress);
@@ -486,8 +422,8 @@ void App::poll_layering() {
     return;
   }
   // a newer deformation replaced the one the strokes were replayed on
-  if (r->tag != layer_gen_ || ui_.mode == Mode::VectorField || !scene_.mesh ||
-      r->value->rows() != scene_.mesh->num_vertices())
+  if (r->tag != layer_gen_ || doc_.mode == Mode::VectorField || !doc_.mesh ||
+      r->value->rows() != doc_.mesh->num_vertices())
     return;
   scene_.deformed = scene_.origin.local(*r->value);
   update_normals();
@@ -497,22 +433,22 @@ void App::poll_layering() {
 
 void App::upload() {
   vf_update_overlay();
-  if (mesh_topology_dirty_ && scene_.mesh) {
-    renderer_->set_mesh_topology(scene_.mesh->F);
+  if (mesh_topology_dirty_ && doc_.mesh) {
+    renderer_->set_mesh_topology(doc_.mesh->F);
     ++upload_count_;
     mesh_topology_dirty_ = false;
     mesh_positions_dirty_ = true;
     mesh_colors_dirty_ = true;  // a new vertex count starts grey
   }
-  if (mesh_positions_dirty_ && scene_.mesh) {
+  if (mesh_positions_dirty_ && doc_.mesh) {
     renderer_->set_mesh_positions(scene_.deformed, scene_.normals);
     ++upload_count_;
     mesh_positions_dirty_ = false;
     ov_.points_dirty = true;
   }
-  if (mesh_colors_dirty_ && ui_.weight_view && scene_.mesh) {
+  if (mesh_colors_dirty_ && ui_.weight_view && doc_.mesh) {
     mesh_colors_dirty_ = false;
-    const int n = scene_.mesh->num_vertices();
+    const int n = doc_.mesh->num_vertices();
     std::vector<float> w(n, 0.0f);
     const ControlState& c = bound_control();
     if (binding_usable()) {
@@ -548,7 +484,7 @@ void App::upload() {
     renderer_->set_mesh_colors(rgb);
     ++upload_count_;
   }
-  const ControlState* c = (ui_.mode == Mode::VectorField) ? nullptr : &active();
+  const ControlState* c = (doc_.mode == Mode::VectorField) ? nullptr : &active();
   if (control_topology_dirty_) {
     control_topology_dirty_ = false;
     ++upload_count_;

@@ -27,6 +27,7 @@
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
+#include "editor/document.hpp"
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
@@ -42,26 +43,13 @@
 
 namespace cd::editor {
 
-enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress, Biharmonic, BiharmonicExact, Qgc };
-struct ModeInfo {
-  Mode mode;
-  const char* method;  // registry name
-  const char* label;
-  const char* key;     // shortcut shown in the panel
-};
-const std::vector<ModeInfo>& modes();
-const ModeInfo& mode_info(Mode m);
-
+// What is drawn and derived from the document (the deformed mesh, its
+// normals, the vector-field base and positions); the document is Document.
 struct Scene {
-  std::shared_ptr<const Mesh> mesh;
-  ControlState cage, lattice;
   RenderOrigin origin;          // what the drawing is relative to (the rest mesh's box centre)
   MatrixX3f deformed, normals;  // #V by 3, what is drawn: deformed is relative to origin
-  std::string mesh_name;
-  // Vector-field strokes are layered on top of the cage or lattice deformation,
-  // as a session replays them: vf_positions = the strokes applied in order to
-  // vf_base, the deformation by the control under them (or the rest mesh).
-  std::vector<VfStroke> vf_strokes;
+  // vf_positions = Document::vf_strokes applied in order to vf_base, the
+  // deformation by the control under them (or the rest mesh).
   MatrixX3d vf_base;          // #V by 3; empty until the mode is first used
   std::uint64_t vf_base_serial = 0;  // bumps whenever vf_base is recomputed
   struct VfBaseKey {
@@ -114,14 +102,9 @@ struct FrameTimes {
 
 // Everything the panels and the viewport input read and write.
 struct UiState {
-  Mode mode = Mode::Mvc;
   bool auto_bind = true;
   bool flat = false, wireframe = false, weight_view = false;
   bool show_control = true, show_control_faces = true, show_mesh = true;
-  int grid = 64;
-  int lattice_dims[3] = {4, 4, 4};
-  int basis = 0;  // 0 bernstein, 1 bspline
-  float lattice_padding = 0.05f;
   // soft selection and symmetry (core/selection_tools.hpp)
   float soft_radius = 0.0f;  // 0: hard selection
   int falloff = 0;           // Falloff::Smooth, Cosine, Linear
@@ -288,15 +271,15 @@ class App {
   }
   // the control the mesh is bound to (the fine level)
   Which bound_which() const {
-    const Mode m = ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode;
+    const Mode m = doc_.mode == Mode::VectorField ? vf_under_ : doc_.mode;
     return m == Mode::Ffd ? Which::Lattice : Which::Cage;
   }
-  ControlState& bound_control() { return bound_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
-  const ControlState& bound_control() const { return bound_which() == Which::Lattice ? scene_.lattice : scene_.cage; }
+  ControlState& bound_control() { return bound_which() == Which::Lattice ? doc_.lattice : doc_.cage; }
+  const ControlState& bound_control() const { return bound_which() == Which::Lattice ? doc_.lattice : doc_.cage; }
   Mode vf_under_ = Mode::Mvc;       // the mode whose deformation the strokes are applied to
   bool pending_vf_entry_ = false;   // a session opened in vector-field mode: enter it once bound
   ControlState& control(Which w) {
-    return w == Which::Parent ? parent_ : w == Which::Cage ? scene_.cage : scene_.lattice;
+    return w == Which::Parent ? doc_.parent : w == Which::Cage ? doc_.cage : doc_.lattice;
   }
   bool has_editable_control() const;
   glm::dvec3 selection_centre() const;  // the selected points' mean
@@ -336,7 +319,8 @@ class App {
   Camera camera_;
   Gizmo gizmo_;
   FileBrowser browser_;
-  Scene scene_;
+  Document doc_;  // what the user edits
+  Scene scene_;   // what is drawn from it
   UiState ui_;
   VfUi vf_;
   bool overlay_dirty_ = false;
@@ -469,7 +453,6 @@ class App {
   const Mesh* pending_old_mesh_ = nullptr;
   std::string pending_session_path_;
   bool pending_from_recovery_ = false;
-  KeyframeTrack track_;
   std::uint64_t generated_control_key_ = 0;    // the generated control last written for a recovery
   std::string generated_control_path_;
   // what the document looked like last frame (unsaved-change detection)
@@ -484,16 +467,15 @@ class App {
     std::uint64_t track_edits = 0;
     std::string locals;  // the local cages and their falloffs
   };
-  DocSnapshot doc_;
+  DocSnapshot saved_;
   std::uint64_t track_edits_ = 0;
   DocSnapshot take_snapshot() const;
 
   // ---- the cage hierarchy (levels.cpp)
-  ControlState parent_;  // the coarse cage; invalid: one level
   LevelsUi lv_;
   bool parent_editing() const {
-    return !local_editing() && lv_.parent_active && parent_.valid() && ui_.mode != Mode::Ffd &&
-           ui_.mode != Mode::VectorField;
+    return !local_editing() && lv_.parent_active && doc_.parent.valid() && doc_.mode != Mode::Ffd &&
+           doc_.mode != Mode::VectorField;
   }
   void levels_frame();           // binds the coarse cage, moves the fine cage after coarse edits
   void levels_draw_panel();      // the level selector
@@ -521,8 +503,8 @@ class App {
   // ---- local cages (local_cages.cpp, local_cages_ui.cpp)
   LocalsUi lc_;
   bool local_editing() const {
-    return lc_.active >= 0 && lc_.active < static_cast<int>(lc_.cages.size()) && scene_.cage.valid() &&
-           ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+    return lc_.active >= 0 && lc_.active < static_cast<int>(lc_.cages.size()) && doc_.cage.valid() &&
+           doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField;
   }
   std::string stack_key() const;    // what the stack's binding depends on; empty: no local cage in use
   bool stack_usable() const;        // the stack's binding fits the scene now

@@ -12,10 +12,10 @@
 namespace cd::editor {
 
 void App::make_auto_cage_action() {
-  if (!scene_.mesh) throw InvalidInput("open a mesh first; the automatic cage is built around it.");
+  if (!doc_.mesh) throw InvalidInput("open a mesh first; the automatic cage is built around it.");
   AutoCageOptions opt;
   opt.target_vertices = std::max(8, wf_.auto_cage_vertices);
-  auto mesh = scene_.mesh;
+  auto mesh = doc_.mesh;
   auto_cage_task_.start([mesh, opt](Progress& p) { return make_auto_cage(*mesh, opt, p); },
                         reinterpret_cast<std::uintptr_t>(mesh.get()));
 }
@@ -27,12 +27,12 @@ void App::poll_auto_cage() {
     error(r->error);
     return;
   }
-  if (!scene_.mesh || reinterpret_cast<std::uintptr_t>(scene_.mesh.get()) != r->tag) return;  // another mesh now
+  if (!doc_.mesh || reinterpret_cast<std::uintptr_t>(doc_.mesh.get()) != r->tag) return;  // another mesh now
   act("Make cage", [&] {
     const AutoCage& a = *r->value;
     set_cage(std::make_shared<Control>(make_cage(make_mesh(a.V, a.F))),
              "automatic cage (" + std::to_string(a.V.rows()) + " vertices)");
-    if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField) set_mode(Mode::Mvc);  // binds
+    if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) set_mode(Mode::Mvc);  // binds
     else if (ui_.auto_bind) request_bind();
     char text[160];
     std::snprintf(text, sizeof text, "Automatic cage: %d vertices, %.2fx the mesh volume, %.1f s.", int(a.V.rows()),
@@ -43,7 +43,7 @@ void App::poll_auto_cage() {
 
 void App::draw_auto_cage_controls() {
   ImGui::SameLine();
-  ImGui::BeginDisabled(!scene_.mesh || auto_cage_task_.running());
+  ImGui::BeginDisabled(!doc_.mesh || auto_cage_task_.running());
   if (ImGui::Button("Make cage")) act("Make cage", [&] { make_auto_cage_action(); });
   wf_.auto_cage_button[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
   wf_.auto_cage_button[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);

@@ -29,14 +29,14 @@ namespace fs = std::filesystem;
 // sit on an FFD pose), so the base the strokes start from is that pose.
 ControlState& App::active() {
   if (local_editing()) return lc_.cages[lc_.active].state;
-  return parent_editing() ? parent_ : bound_control();
+  return parent_editing() ? doc_.parent : bound_control();
 }
 const ControlState& App::active() const {
   if (local_editing()) return lc_.cages[lc_.active].state;
-  return parent_editing() ? parent_ : bound_control();
+  return parent_editing() ? doc_.parent : bound_control();
 }
 
-bool App::has_editable_control() const { return ui_.mode != Mode::VectorField && active().valid(); }
+bool App::has_editable_control() const { return doc_.mode != Mode::VectorField && active().valid(); }
 
 glm::dvec3 App::selection_centre() const {
   const ControlState& c = active();
@@ -91,6 +91,7 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
                                             mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
     mirror_edit(c.posed, map, edited);
   }
+  doc_.touch();
   control_positions_dirty_ = true;
   deform_dirty_ = true;
   state_dirty_ = true;
@@ -111,7 +112,7 @@ void App::undo() {
   while (auto taken = history_.take_undo()) {
     Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
-      track_ = *e.track_before;
+      doc_.set_track(*e.track_before);
       ++track_edits_;
       notify("Undid " + e.label + ".");
       history_.undone(std::move(e));
@@ -119,7 +120,7 @@ void App::undo() {
       return;
     }
     if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.before.rows() != scene_.mesh->num_vertices() || !e.strokes_before) continue;
+      if (!doc_.mesh || e.before.rows() != doc_.mesh->num_vertices() || !e.strokes_before) continue;
       // the snapshot holds while the base is the one it was taken on
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_before, same_base ? &e.before : nullptr);
@@ -134,6 +135,7 @@ void App::undo() {
     ControlState* c = edit_target(e);
     if (!c || c->posed.rows() != e.before.rows()) continue;  // stale
     c->posed = e.before;
+    doc_.touch();
     history_.undone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
@@ -145,7 +147,7 @@ void App::redo() {
   while (auto taken = history_.take_redo()) {
     Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
-      track_ = *e.track_after;
+      doc_.set_track(*e.track_after);
       ++track_edits_;
       notify("Redid " + e.label + ".");
       history_.redone(std::move(e));
@@ -153,7 +155,7 @@ void App::redo() {
       return;
     }
     if (e.which == Which::Mesh) {
-      if (!scene_.mesh || e.after.rows() != scene_.mesh->num_vertices() || !e.strokes_after) continue;
+      if (!doc_.mesh || e.after.rows() != doc_.mesh->num_vertices() || !e.strokes_after) continue;
       const bool same_base = e.version == scene_.vf_base_serial;
       vf_set_strokes(*e.strokes_after, same_base ? &e.after : nullptr);
       history_.redone(std::move(e));
@@ -167,6 +169,7 @@ void App::redo() {
     ControlState* c = edit_target(e);
     if (!c || c->posed.rows() != e.after.rows()) continue;  // stale
     c->posed = e.after;
+    doc_.touch();
     history_.redone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
@@ -182,7 +185,7 @@ void App::frame_selection(bool all) {
     int k = 0;
     for (int i = 0; i < c.size(); ++i)
       if (c.selected[i]) pts.row(k++) = c.posed.row(i);
-  } else if (scene_.mesh) {
+  } else if (doc_.mesh) {
     pts = scene_.origin.world(scene_.deformed);
     if (has_editable_control()) {
       MatrixX3d both(pts.rows() + c.size(), 3);
@@ -201,25 +204,25 @@ void App::frame_selection(bool all) {
 // ------------------------------------------------------------------ export
 
 void App::export_obj(const std::string& path) {
-  if (!scene_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
+  if (!doc_.mesh) throw InvalidInput("there is no mesh to export; open one first.");
   // what a session replays: the control's deformation (in double: V_rest
   // plus the displacement), then the strokes
   MatrixX3d P;
   bool layered = false;
-  if (ui_.mode != Mode::VectorField && deform_mesh(P)) {
-    layered = !scene_.vf_strokes.empty();
-    if (layered) apply_strokes(P, scene_.vf_strokes);
-  } else if (ui_.mode == Mode::VectorField && scene_.vf_positions.rows() == scene_.mesh->num_vertices()) {
+  if (doc_.mode != Mode::VectorField && deform_mesh(P)) {
+    layered = !doc_.vf_strokes.empty();
+    if (layered) apply_strokes(P, doc_.vf_strokes);
+  } else if (doc_.mode == Mode::VectorField && scene_.vf_positions.rows() == doc_.mesh->num_vertices()) {
     P = scene_.vf_positions;
   } else {
     P = scene_.origin.world(scene_.deformed);
-    layered = ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty() && !deformed_layered_;
-    if (layered) apply_strokes(P, scene_.vf_strokes);
+    layered = doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && !deformed_layered_;
+    if (layered) apply_strokes(P, doc_.vf_strokes);
   }
-  write_obj(path, *scene_.mesh, P);
+  write_obj(path, *doc_.mesh, P);
   last_save_folder_ = fs::path(path).parent_path().string();
   notify("Exported " + path +
-         (layered ? " with the " + std::to_string(scene_.vf_strokes.size()) + " vector-field strokes on top" : ""));
+         (layered ? " with the " + std::to_string(doc_.vf_strokes.size()) + " vector-field strokes on top" : ""));
 }
 
 void App::export_weights(const std::string& path) {
@@ -238,7 +241,7 @@ void App::open_browser(FilePurpose p) {
                     p == FilePurpose::SaveSession || p == FilePurpose::ExportPosedControl;
   const std::string folder = save ? last_save_folder_ : config_.last_folder;
   const std::vector<std::string> meshes = {".obj", ".off", ".ply", ".stl"};
-  std::string stem = scene_.mesh ? fs::path(scene_.mesh->path).stem().string() : "mesh";
+  std::string stem = doc_.mesh ? fs::path(doc_.mesh->path).stem().string() : "mesh";
   switch (p) {
     case FilePurpose::OpenMesh: browser_.show("Open mesh", p, false, folder, "", meshes); break;
     case FilePurpose::OpenCage: browser_.show("Open cage or lattice", p, false, folder, "", meshes); break;

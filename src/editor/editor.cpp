@@ -164,7 +164,7 @@ int App::run() {
     bool found = false;
     for (const auto& m : modes())
       if (options_.method == m.method || (options_.method == "vector_field" && m.mode == Mode::VectorField)) {
-        ui_.mode = m.mode;
+        doc_.set_mode(m.mode);
         found = true;
       }
     if (!found) {
@@ -172,7 +172,7 @@ int App::run() {
       return 2;
     }
   }
-  if (options_.grid > 0) ui_.grid = options_.grid;
+  if (options_.grid > 0) doc_.set_grid(options_.grid);
   std::string err;
   if (!init_window(err)) {
     std::cerr << "error: " << err << "\n";
@@ -314,7 +314,7 @@ void App::frame() {
     gizmo_.draw(ImGui::GetBackgroundDrawList(), camera_, ui_.viewport, c, ui_.hovered);
   }
   draw_cursor();
-  if (ui_.mode == Mode::VectorField) vf_draw_handles();
+  if (doc_.mode == Mode::VectorField) vf_draw_handles();
   if (ui_.drag == UiState::Drag::Box) {
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
     const ImVec2 a(float(ui_.drag_start.x), float(ui_.drag_start.y)), b = io.MousePos;
@@ -344,9 +344,9 @@ void App::frame() {
     const bool ready = !loader_.running() && !bind_.running() && !pending_session_ && !pending_vf_entry_ &&
                        !lv_.binder.running() && !lv_.checker.running() && !lc_.binder.running() &&
                        !ov_.task.running() &&
-                       (scene_.mesh || ui_.error_pending);
+                       (doc_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
-      if (!scene_.mesh) exit_code_ = 1;
+      if (!doc_.mesh) exit_code_ = 1;
       capture(options_.screenshot_path);
       quit_ = true;
     }
@@ -420,12 +420,12 @@ void App::render_scene() {
   const glm::mat4 VP(camera_.view_projection(vp) * scene_.origin.shift());
   const glm::mat4 V(camera_.view() * scene_.origin.shift());
   DrawSettings s;
-  s.show_mesh = ui_.show_mesh && scene_.mesh != nullptr && !ls_shown();  // the level set replaces it
+  s.show_mesh = ui_.show_mesh && doc_.mesh != nullptr && !ls_shown();  // the level set replaces it
   s.flat = ui_.flat;
   s.wireframe = ui_.wireframe;
   s.use_colors = ui_.weight_view && binding_usable();
   s.show_control = ui_.show_control && has_editable_control();
-  s.show_control_faces = ui_.show_control_faces && ui_.mode != Mode::Ffd;
+  s.show_control_faces = ui_.show_control_faces && doc_.mode != Mode::Ffd;
   s.point_size = 9.0f * ui_.ui_scale * sx;
   // On a software rasteriser, while the view is being dragged, the scene is
   // drawn at half resolution and stretched; full resolution once it stops.

@@ -85,6 +85,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
           active().posed = ui_.drag_before;
+          doc_.touch();
           control_positions_dirty_ = deform_dirty_ = true;
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
@@ -114,7 +115,7 @@ void App::handle_viewport_input() {
     modal_update();
     return;
   }
-  if (ui_.mode == Mode::VectorField && ui_.drag == UiState::Drag::None && vf_handle_input()) return;
+  if (doc_.mode == Mode::VectorField && ui_.drag == UiState::Drag::None && vf_handle_input()) return;
 
   // continue a drag that started in the viewport, wherever the mouse is now
   if (ui_.drag != UiState::Drag::None) {
@@ -135,7 +136,7 @@ void App::handle_viewport_input() {
         break;
       default: break;
     }
-    if (ui_.mode == Mode::VectorField && ui_.drag == UiState::Drag::Box) ui_.drag = UiState::Drag::Click;
+    if (doc_.mode == Mode::VectorField && ui_.drag == UiState::Drag::Box) ui_.drag = UiState::Drag::Click;
     const bool released = (ui_.drag == UiState::Drag::Gizmo || ui_.drag == UiState::Drag::Box ||
                            ui_.drag == UiState::Drag::Click)
                               ? !io.MouseDown[0]

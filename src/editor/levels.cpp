@@ -21,15 +21,16 @@ constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
 void App::set_parent_cage(std::shared_ptr<const Control> cage, std::string source) {
   if (cage->is_lattice())
     throw InvalidInput(source + " is an FFD lattice; the coarse level takes a closed cage.");
-  if (!scene_.cage.valid())
+  if (!doc_.cage.valid())
     throw InvalidInput("open or make the fine cage first; the coarse cage moves its vertices.");
   remove_parent_cage();
-  ControlState& P = parent_;
+  ControlState& P = doc_.parent;
   P.rest = std::move(cage);
   P.posed = P.rest->points;
   P.edges = polygon_edges(*P.rest);
   P.selected.assign(P.size(), 0);
   P.source = std::move(source);
+  doc_.touch();
   lv_.ghost_dirty = true;
   state_dirty_ = true;
   notify("Coarse cage " + fs::path(P.source).filename().string() +
@@ -37,17 +38,19 @@ void App::set_parent_cage(std::shared_ptr<const Control> cage, std::string sourc
 }
 
 void App::remove_parent_cage() {
-  ControlState& fine = scene_.cage;
+  ControlState& fine = doc_.cage;
   // the fine cage goes back to its own pose
-  if (parent_.valid() && fine.valid() && lv_.fine_version == fine.version && lv_.applied.rows() == fine.size()) {
+  if (doc_.parent.valid() && fine.valid() && lv_.fine_version == fine.version && lv_.applied.rows() == fine.size()) {
     fine.posed -= lv_.applied;
+    doc_.touch();
     shift_fine_history(-lv_.applied);
     control_positions_dirty_ = deform_dirty_ = true;
   }
   history_.erase_if([](const Edit& e) { return e.which == Which::Parent; });
-  const std::uint64_t version = parent_.version + 1;  // never reused: bindings are keyed on it
-  parent_ = ControlState{};
-  parent_.version = version;
+  const std::uint64_t version = doc_.parent.version + 1;  // never reused: bindings are keyed on it
+  doc_.parent = ControlState{};
+  doc_.parent.version = version;
+  doc_.touch();
   lv_.binder.cancel();
   lv_.binding.reset();
   lv_.bind_fine_version = lv_.bind_parent_version = kNone;
@@ -71,7 +74,7 @@ void App::shift_fine_history(const MatrixX3d& delta) {
       if (it->second.posed_after.rows() == delta.rows()) it->second.posed_after += delta;
       return;
     }
-    if (e.which != Which::Cage || e.version != scene_.cage.version) return;
+    if (e.which != Which::Cage || e.version != doc_.cage.version) return;
     if (e.before.rows() == delta.rows()) e.before += delta;
     if (e.after.rows() == delta.rows()) e.after += delta;
   });
@@ -79,8 +82,8 @@ void App::shift_fine_history(const MatrixX3d& delta) {
 
 void App::levels_frame() {
   rest_mode_frame();
-  if (!parent_.valid()) return;
-  ControlState& fine = scene_.cage;
+  if (!doc_.parent.valid()) return;
+  ControlState& fine = doc_.cage;
   if (lv_.fine_version != fine.version) {
     // a new fine cage: what the coarse cage applied belonged to the old one
     lv_.fine_version = fine.version;
@@ -100,28 +103,28 @@ void App::levels_frame() {
     }
   }
   const bool fits = lv_.binding && lv_.bound_fine_version == fine.version &&
-                    lv_.bound_parent_version == parent_.version && lv_.binding->num_vertices == fine.size();
+                    lv_.bound_parent_version == doc_.parent.version && lv_.binding->num_vertices == fine.size();
   if (!fits) {
-    if (lv_.bind_fine_version == fine.version && lv_.bind_parent_version == parent_.version) return;  // running or failed
+    if (lv_.bind_fine_version == fine.version && lv_.bind_parent_version == doc_.parent.version) return;  // running or failed
     const Deformer* d = find_deformer(lv_.parent_method);
     if (!d) d = find_deformer("mvc");
     lv_.bind_fine_version = fine.version;
-    lv_.bind_parent_version = parent_.version;
+    lv_.bind_parent_version = doc_.parent.version;
     auto points = std::make_shared<Mesh>();
     points->V = fine.rest->points;
-    auto rest = parent_.rest;
+    auto rest = doc_.parent.rest;
     lv_.binder.start([d, points, rest](Progress& p) {
       omp_set_num_threads(1);  // a few hundred points: the UI thread keeps its cores
       return d->bind(*points, *rest, {}, p);
     });
     return;
   }
-  if (lv_.parent_posed_seen.rows() == parent_.posed.rows() && lv_.parent_posed_seen == parent_.posed) return;
-  lv_.parent_posed_seen = parent_.posed;
+  if (lv_.parent_posed_seen.rows() == doc_.parent.posed.rows() && lv_.parent_posed_seen == doc_.parent.posed) return;
+  lv_.parent_posed_seen = doc_.parent.posed;
   const Deformer* d = find_deformer(lv_.binding->method);
   if (!d) return;
-  Control posed = *parent_.rest;
-  posed.points = parent_.posed;
+  Control posed = *doc_.parent.rest;
+  posed.points = doc_.parent.posed;
   MatrixX3f D;
   try {
     d->displacement(*lv_.binding, posed, D);
@@ -132,6 +135,7 @@ void App::levels_frame() {
   const MatrixX3d now = D.cast<double>();
   const MatrixX3d delta = now - lv_.applied;
   fine.posed += delta;
+  doc_.touch();
   shift_fine_history(delta);
   lv_.applied = now;
   control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
@@ -141,17 +145,17 @@ void App::levels_frame() {
 bool App::levels_shortcut(const KeyEvent& k) {
   // Ctrl+R: rest-shape editing of the fine cage on or off
   if (k.key == GLFW_KEY_R && k.mods == GLFW_MOD_CONTROL) {
-    if (!scene_.cage.valid() || ui_.drag != UiState::Drag::None || ui_.mode == Mode::Ffd ||
-        ui_.mode == Mode::VectorField)
+    if (!doc_.cage.valid() || ui_.drag != UiState::Drag::None || doc_.mode == Mode::Ffd ||
+        doc_.mode == Mode::VectorField)
       return false;
     lv_.rest_mode = !lv_.rest_mode;
-    lv_.rest_seen = scene_.cage.posed;
+    lv_.rest_seen = doc_.cage.posed;
     lv_.rest_pending = false;
-    if (lv_.rest_mode && scene_.mesh) {
-      auto mesh = scene_.mesh;
-      auto rest = scene_.cage.rest;
-      lv_.findings_version = scene_.cage.version;
-      lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, scene_.cage.version);
+    if (lv_.rest_mode && doc_.mesh) {
+      auto mesh = doc_.mesh;
+      auto rest = doc_.cage.rest;
+      lv_.findings_version = doc_.cage.version;
+      lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, doc_.cage.version);
     }
     notify(lv_.rest_mode ? "Editing the rest shape: moves fit the cage to the mesh (Ctrl+R to pose again)."
                          : "Posing the cage.");
@@ -159,7 +163,7 @@ bool App::levels_shortcut(const KeyEvent& k) {
     return true;
   }
   if (k.mods != 0 || (k.key != GLFW_KEY_PAGE_UP && k.key != GLFW_KEY_PAGE_DOWN)) return false;
-  if (!parent_.valid() || ui_.drag != UiState::Drag::None) return false;
+  if (!doc_.parent.valid() || ui_.drag != UiState::Drag::None) return false;
   const bool coarse = k.key == GLFW_KEY_PAGE_UP;
   set_local_active(-1);
   if (coarse != lv_.parent_active) {
@@ -172,9 +176,9 @@ bool App::levels_shortcut(const KeyEvent& k) {
 }
 
 void App::levels_draw_panel() {
-  if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField || !scene_.cage.valid()) return;
+  if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField || !doc_.cage.valid()) return;
   ImGui::TextDisabled("LEVELS");
-  if (!parent_.valid()) {
+  if (!doc_.parent.valid()) {
     if (ImGui::Button("Add coarse cage...")) open_browser(FilePurpose::OpenParentCage);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("A coarser cage that moves this cage's vertices; edit either level, in any order.");
@@ -202,7 +206,7 @@ void App::levels_draw_panel() {
     lv_.ghost_dirty = true;
     state_dirty_ = true;
   }
-  ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(parent_.source).filename().string().c_str(), parent_.size(),
+  ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(doc_.parent.source).filename().string().c_str(), doc_.parent.size(),
                       lv_.binder.running() ? ", binding..." : "");
   if (ImGui::Button("Remove coarse cage")) remove_parent_cage();
   locals_draw_panel();
@@ -214,10 +218,10 @@ void App::levels_upload() {
   if (!renderer_) return;
   // the levels not edited: with a local cage edited, the fine cage and the coarse one
   std::vector<const ControlState*> ghosts;
-  if (scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField) {
-    if (local_editing()) ghosts.push_back(&scene_.cage);
-    if (parent_.valid()) ghosts.push_back(parent_editing() ? &scene_.cage : &parent_);
-    if (local_editing() && parent_.valid()) ghosts.back() = &parent_;
+  if (doc_.cage.valid() && doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField) {
+    if (local_editing()) ghosts.push_back(&doc_.cage);
+    if (doc_.parent.valid()) ghosts.push_back(parent_editing() ? &doc_.cage : &doc_.parent);
+    if (local_editing() && doc_.parent.valid()) ghosts.back() = &doc_.parent;
   }
   Eigen::Index rows = 0;
   for (const ControlState* g : ghosts) rows += g->posed.rows();
@@ -241,13 +245,13 @@ void App::levels_upload() {
 
 void App::levels_state(nlohmann::json& j) const {
   nlohmann::json l;
-  l["count"] = parent_.valid() ? 2 : 1;
+  l["count"] = doc_.parent.valid() ? 2 : 1;
   l["active"] = parent_editing() ? "coarse" : "fine";
-  l["parent_bound"] = lv_.binding != nullptr && lv_.bound_parent_version == parent_.version &&
-                      lv_.bound_fine_version == scene_.cage.version && !lv_.binder.running();
-  if (parent_.valid()) l["parent_points"] = std::vector<double>(parent_.posed.data(), parent_.posed.data() + parent_.posed.size());
-  if (scene_.cage.valid())
-    l["fine_points"] = std::vector<double>(scene_.cage.posed.data(), scene_.cage.posed.data() + scene_.cage.posed.size());
+  l["parent_bound"] = lv_.binding != nullptr && lv_.bound_parent_version == doc_.parent.version &&
+                      lv_.bound_fine_version == doc_.cage.version && !lv_.binder.running();
+  if (doc_.parent.valid()) l["parent_points"] = std::vector<double>(doc_.parent.posed.data(), doc_.parent.posed.data() + doc_.parent.posed.size());
+  if (doc_.cage.valid())
+    l["fine_points"] = std::vector<double>(doc_.cage.posed.data(), doc_.cage.posed.data() + doc_.cage.posed.size());
   l["rest_mode"] = lv_.rest_mode;
   l["rest_outside"] = lv_.findings.outside_vertices;
   l["rest_self_intersecting"] = lv_.findings.self_intersecting;
@@ -256,30 +260,30 @@ void App::levels_state(nlohmann::json& j) const {
 }
 
 void App::levels_to_session(Session& s) const {
-  if (lv_.rest_edited && s.control_kind == "cage" && scene_.cage.valid()) s.rest_edited = true;
+  if (lv_.rest_edited && s.control_kind == "cage" && doc_.cage.valid()) s.rest_edited = true;
   if (s.control_kind == "cage") {
     locals_to_session(s);
     s.control_falloff = lv_.kept_falloff;
     s.levels = lv_.kept_levels;
   }
-  if (!parent_.valid() || s.control_kind != "cage" || s.posed_points.rows() != scene_.cage.size()) return;
+  if (!doc_.parent.valid() || s.control_kind != "cage" || s.posed_points.rows() != doc_.cage.size()) return;
   SessionCage pc;
-  pc.path = parent_.source;
+  pc.path = doc_.parent.source;
   pc.method = lv_.parent_method;
-  pc.rest_points = parent_.rest->points;
-  pc.posed_points = parent_.posed;
+  pc.rest_points = doc_.parent.rest->points;
+  pc.posed_points = doc_.parent.posed;
   std::vector<SessionCage> level{pc};
   level.insert(level.end(), lv_.kept_siblings.begin(), lv_.kept_siblings.end());
   s.levels.push_back(std::move(level));
   // the session keeps the fine cage's own pose; the coarse part is replayed
-  if (lv_.fine_version == scene_.cage.version && lv_.applied.rows() == s.posed_points.rows())
+  if (lv_.fine_version == doc_.cage.version && lv_.applied.rows() == s.posed_points.rows())
     s.posed_points -= lv_.applied;
 }
 
 void App::levels_apply_session(const Session& s) {
   remove_parent_cage();
   lv_.rest_edited = false;
-  if (s.rest_edited && scene_.cage.valid() && s.control_kind == "cage" && s.rest_points.rows() == scene_.cage.size())
+  if (s.rest_edited && doc_.cage.valid() && s.control_kind == "cage" && s.rest_points.rows() == doc_.cage.size())
     set_fine_rest(s.rest_points, nullptr);  // the session's edited rest shape, rebound
   if (!s.levels.empty()) {
     if (s.levels.size() > 1 || s.levels.back().size() > 1)
@@ -292,10 +296,10 @@ void App::levels_apply_session(const Session& s) {
     for (const auto& w : warnings) notify(w, true);
     set_parent_cage(cage, pc.path);
     lv_.parent_method = pc.method;
-    if (pc.posed_points.rows() == parent_.size()) parent_.posed = pc.posed_points;
+    doc_.set_pose(Which::Parent, pc.posed_points);  // when the sizes agree
     // the fine cage holds its own pose: the coarse pose is added once bound
-    lv_.fine_version = scene_.cage.version;
-    lv_.applied = MatrixX3d::Zero(scene_.cage.size(), 3);
+    lv_.fine_version = doc_.cage.version;
+    lv_.applied = MatrixX3d::Zero(doc_.cage.size(), 3);
     lv_.kept_levels.assign(s.levels.begin(), s.levels.end() - 1);
     lv_.kept_siblings.assign(s.levels.back().begin() + 1, s.levels.back().end());
   }

@@ -45,13 +45,13 @@ LocalCage make_local(std::shared_ptr<const Control> rest, SessionCage meta, std:
 
 std::string App::stack_key() const {
   // in vector-field mode: the cage mode under the strokes
-  const Mode m = ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode;
-  if (lc_.cages.empty() || !scene_.mesh || !scene_.cage.valid() || m == Mode::Ffd || m == Mode::VectorField)
+  const Mode m = doc_.mode == Mode::VectorField ? vf_under_ : doc_.mode;
+  if (lc_.cages.empty() || !doc_.mesh || !doc_.cage.valid() || m == Mode::Ffd || m == Mode::VectorField)
     return "";
   std::ostringstream k;
-  k << static_cast<const void*>(scene_.mesh.get()) << ' ' << scene_.cage.version << ' ' << mode_info(m).method
-    << ' ' << ui_.grid << ' ' << ui_.basis << ' ' << lv_.kept_falloff;
-  if (parent_.valid()) k << " p" << parent_.version << ' ' << lv_.parent_method;
+  k << static_cast<const void*>(doc_.mesh.get()) << ' ' << doc_.cage.version << ' ' << mode_info(m).method
+    << ' ' << doc_.grid << ' ' << doc_.basis << ' ' << lv_.kept_falloff;
+  if (doc_.parent.valid()) k << " p" << doc_.parent.version << ' ' << lv_.parent_method;
   for (const LocalCage& c : lc_.cages)
     k << " l" << c.state.version << ' ' << c.meta.method << ' ' << c.meta.falloff << ' ' << c.meta.bind_options.grid
       << ' ' << c.meta.bind_options.basis;
@@ -70,24 +70,24 @@ CageStack App::current_stack() const {
     return d;
   };
   CageStack st;
-  if (parent_.valid()) {
+  if (doc_.parent.valid()) {
     StackCage p;
-    p.name = parent_.source;
+    p.name = doc_.parent.source;
     p.method = method(lv_.parent_method);
-    p.rest = *parent_.rest;
-    p.posed = parent_.posed;
+    p.rest = *doc_.parent.rest;
+    p.posed = doc_.parent.posed;
     st.levels.push_back({std::move(p)});
   }
   std::vector<StackCage> level;
   StackCage m;
-  m.name = scene_.cage.source;
-  m.method = method(mode_info(ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode).method);
-  m.options.grid = ui_.grid;
-  m.options.basis = ui_.basis == 0 ? "bernstein" : "bspline";
+  m.name = doc_.cage.source;
+  m.method = method(mode_info(doc_.mode == Mode::VectorField ? vf_under_ : doc_.mode).method);
+  m.options.grid = doc_.grid;
+  m.options.basis = doc_.basis == 0 ? "bernstein" : "bspline";
   m.options.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  m.rest = *scene_.cage.rest;
-  const bool applied = parent_.valid() && lv_.fine_version == scene_.cage.version;
-  m.posed = own_pose(scene_.cage, applied ? lv_.applied : MatrixX3d());
+  m.rest = *doc_.cage.rest;
+  const bool applied = doc_.parent.valid() && lv_.fine_version == doc_.cage.version;
+  m.posed = own_pose(doc_.cage, applied ? lv_.applied : MatrixX3d());
   m.falloff = lv_.kept_falloff;
   level.push_back(std::move(m));
   for (const LocalCage& c : lc_.cages) {
@@ -121,7 +121,7 @@ void App::locals_frame() {
       lc_.parent_seen.resize(0, 3);  // follow the coarse pose now
       deform_dirty_ = state_dirty_ = true;
       // the fine cage's own notes came with its binding
-      const std::string fine = scene_.cage.source + ": ";
+      const std::string fine = doc_.cage.source + ": ";
       for (const std::string& n : lc_.binding->notes)
         if (n.rfind(fine, 0) != 0) notify(n, true);
     } else {
@@ -134,7 +134,7 @@ void App::locals_frame() {
     lc_.bind_key = key;
     try {
       auto stack = std::make_shared<const CageStack>(current_stack());
-      auto mesh = scene_.mesh;
+      auto mesh = doc_.mesh;
       lc_.binder.start([stack, mesh](Progress& p) {
         omp_set_num_threads(std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
         return bind_stack(*stack, *mesh, p);
@@ -145,9 +145,9 @@ void App::locals_frame() {
     state_dirty_ = true;
     return;
   }
-  if (!stack_usable() || !parent_.valid()) return;
-  if (lc_.parent_seen.rows() == parent_.posed.rows() && lc_.parent_seen == parent_.posed) return;
-  lc_.parent_seen = parent_.posed;
+  if (!stack_usable() || !doc_.parent.valid()) return;
+  if (lc_.parent_seen.rows() == doc_.parent.posed.rows() && lc_.parent_seen == doc_.parent.posed) return;
+  lc_.parent_seen = doc_.parent.posed;
   // each local cage as drawn: rest + the coarse displacement of its rest points + its own edit
   const CageStack stack = current_stack();
   const auto disp = cage_displacements(*lc_.binding, stack);
@@ -157,6 +157,7 @@ void App::locals_frame() {
     const MatrixX3d delta = from_coarse - c.applied;
     if (delta.cwiseAbs().maxCoeff() == 0.0) continue;
     c.state.posed += delta;
+    doc_.touch();
     c.applied = from_coarse;
     shift_local_history(c, delta);
     lc_.lines_dirty = true;
@@ -194,7 +195,7 @@ void App::set_local_active(int i) {
 }
 
 void App::add_local_cage(const std::string& path) {
-  if (!scene_.cage.valid() || ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField)
+  if (!doc_.cage.valid() || doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField)
     throw InvalidInput("open or make a cage and use a cage method first; a local cage sits beside it.");
   std::vector<std::string> warnings;
   auto rest = std::make_shared<Control>(load_cage(path, &warnings));
@@ -203,10 +204,11 @@ void App::add_local_cage(const std::string& path) {
   SessionCage meta;
   meta.path = path;
   meta.kind = "cage";
-  meta.method = mode_info(ui_.mode).method;
+  meta.method = mode_info(doc_.mode).method;
   meta.falloff = 0.1;
   meta.rest_points = rest->points;
   lc_.cages.push_back(make_local(rest, std::move(meta), ++lc_.serial));
+  doc_.touch();
   set_local_active(static_cast<int>(lc_.cages.size()) - 1);
   lc_.lines_dirty = true;
   notify("Local cage " + fs::path(path).filename().string() +
@@ -219,6 +221,7 @@ void App::remove_local_cage(int i) {
   const auto stale = [v](const Edit& e) { return e.which == Which::Local && e.version == v; };
   history_.erase_if(stale);
   lc_.cages.erase(lc_.cages.begin() + i);
+  doc_.touch();
   lc_.active = -1;
   control_topology_dirty_ = mesh_colors_dirty_ = deform_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;

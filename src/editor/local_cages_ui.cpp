@@ -21,7 +21,7 @@ void App::locals_draw_panel() {
   const int n = static_cast<int>(lc_.cages.size());
   if (n > 0) {
     ImGui::TextDisabled("cages at the fine level%s", lc_.binder.running() ? " (binding...)" : "");
-    if (ImGui::Selectable(("fine: " + fs::path(scene_.cage.source).filename().string()).c_str(),
+    if (ImGui::Selectable(("fine: " + fs::path(doc_.cage.source).filename().string()).c_str(),
                           !local_editing() && !parent_editing())) {
       set_local_active(-1);
       lv_.parent_active = false;
@@ -59,7 +59,7 @@ void App::locals_draw_panel() {
 
 void App::locals_upload() {
   if (!renderer_) return;
-  const bool show = scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField;
+  const bool show = doc_.cage.valid() && doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField;
   std::vector<float> xyz;
   if (show)
     for (int i = 0; i < static_cast<int>(lc_.cages.size()); ++i) {

@@ -94,6 +94,7 @@ void App::modal_end(bool confirm) {
     push_edit(modal_.before, names[int(modal_.kind)]);
   } else {
     c.posed = modal_.before;
+    doc_.touch();
     control_positions_dirty_ = true;
   }
   modal_ = ModalTransform{};

@@ -45,8 +45,8 @@ void App::outside_frame() {
       ov_.points_dirty = state_dirty_ = true;
     }
   }
-  const bool has = scene_.mesh && ui_.mode != Mode::VectorField && bound_control().valid();
-  const void* mesh = has ? scene_.mesh.get() : nullptr;
+  const bool has = doc_.mesh && doc_.mode != Mode::VectorField && bound_control().valid();
+  const void* mesh = has ? doc_.mesh.get() : nullptr;
   const int which = has ? static_cast<int>(bound_which()) : -1;
   const std::uint64_t version = has ? bound_control().version : 0;
   const bool known = has && ov_.mesh == mesh && ov_.which == which && ov_.version == version;
@@ -57,7 +57,7 @@ void App::outside_frame() {
   ov_.job_mesh = mesh;
   ov_.job_which = which;
   ov_.job_version = version;
-  auto m = scene_.mesh;
+  auto m = doc_.mesh;
   auto rest = bound_control().rest;
   ov_.task.start([m, rest](Progress& p) {
     omp_set_num_threads(1);  // beside the bind, at the lowest priority
@@ -69,7 +69,7 @@ void App::outside_upload() {
   if (!renderer_ || !ov_.points_dirty) return;
   ov_.points_dirty = false;
   std::vector<float> xyz;
-  if (ov_.known && ov_.show && scene_.mesh && scene_.deformed.rows() == scene_.mesh->num_vertices()) {
+  if (ov_.known && ov_.show && doc_.mesh && scene_.deformed.rows() == doc_.mesh->num_vertices()) {
     xyz.reserve(ov_.rows.size() * 3);
     for (int v : ov_.rows)  // the drawn positions, relative to the render origin already
       for (int k = 0; k < 3; ++k) xyz.push_back(scene_.deformed(v, k));

@@ -91,37 +91,38 @@ void App::workflow_frame() {
     pending_vf_entry_ = false;
     const bool was_dirty = wf_.dirty;
     set_mode(Mode::VectorField);
-    if (!was_dirty) doc_ = take_snapshot();
+    if (!was_dirty) saved_ = take_snapshot();
   }
 
   // unsaved changes: anything of the document that differs from last frame
   const DocSnapshot now = take_snapshot();
-  const bool same = now.mesh == doc_.mesh && now.cage_version == doc_.cage_version &&
-                    now.lattice_version == doc_.lattice_version && now.mode == doc_.mode && now.grid == doc_.grid &&
-                    now.basis == doc_.basis && now.keys == doc_.keys && now.undo == doc_.undo &&
-                    now.redo == doc_.redo && now.undo_back == doc_.undo_back && now.track_edits == doc_.track_edits && now.locals == doc_.locals &&
-                    now.cage_posed.rows() == doc_.cage_posed.rows() && now.cage_posed == doc_.cage_posed &&
-                    now.lattice_posed.rows() == doc_.lattice_posed.rows() && now.lattice_posed == doc_.lattice_posed;
+  const bool same = now.mesh == saved_.mesh && now.cage_version == saved_.cage_version &&
+                    now.lattice_version == saved_.lattice_version && now.mode == saved_.mode && now.grid == saved_.grid &&
+                    now.basis == saved_.basis && now.keys == saved_.keys && now.undo == saved_.undo &&
+                    now.redo == saved_.redo && now.undo_back == saved_.undo_back && now.track_edits == saved_.track_edits && now.locals == saved_.locals &&
+                    now.cage_posed.rows() == saved_.cage_posed.rows() && now.cage_posed == saved_.cage_posed &&
+                    now.lattice_posed.rows() == saved_.lattice_posed.rows() && now.lattice_posed == saved_.lattice_posed;
   if (!same) {
-    if (now.mesh != doc_.mesh) {
+    if (now.mesh != saved_.mesh) {
       // another mesh opened as such: a new, untitled document
       wf_.session_path.clear();
       autosaver_.emplace("", autosave_interval());
       wf_.dirty = false;
-      track_.clear();
+      doc_.track.clear();
+      doc_.touch();
       wf_.playing = false;
       wf_.soft_radius_off = 0.0f;
     } else {
       wf_.dirty = true;
       autosaver_->mark_changed();
     }
-    doc_ = now;
+    saved_ = now;
     state_dirty_ = true;
   }
 
   // autosave: at most one look a second while there are unsaved changes
   const double t = glfwGetTime();
-  if (autosaver_->dirty() && scene_.mesh && options_.screenshot_path.empty() && ui_.drag != UiState::Drag::Gizmo &&
+  if (autosaver_->dirty() && doc_.mesh && options_.screenshot_path.empty() && ui_.drag != UiState::Drag::Gizmo &&
       t - wf_.last_autosave_check >= std::min(1.0, autosave_interval())) {
     wf_.last_autosave_check = t;
     try {
@@ -201,7 +202,7 @@ void App::export_posed_control(const std::string& path) {
 }
 
 bool App::workflow_browser(FilePurpose p) {
-  std::string stem = scene_.mesh ? fs::path(scene_.mesh->path).stem().string() : "untitled";
+  std::string stem = doc_.mesh ? fs::path(doc_.mesh->path).stem().string() : "untitled";
   switch (p) {
     case FilePurpose::OpenSession:
       browser_.show("Open a session (.json) or a mesh", p, false, config_.last_folder, "",
@@ -248,7 +249,7 @@ void App::workflow_state(json& j) const {
                   {"replace_pending", pending_install_.has_value()},
                   {"discard_button", {wf_.discard_button[0], wf_.discard_button[1]}}};
   json keys = json::array();
-  for (const auto& k : track_.keys()) keys.push_back(k.frame);
+  for (const auto& k : doc_.track.keys()) keys.push_back(k.frame);
   j["timeline"] = {{"frame", wf_.frame}, {"keys", keys}, {"playing", wf_.playing},
                    {"exporting", sequence_task_.running()},
                    {"export_button", {wf_.export_button[0], wf_.export_button[1]}}};
@@ -256,7 +257,7 @@ void App::workflow_state(json& j) const {
   j["auto_cage"] = {{"running", auto_cage_task_.running()},
                     {"button", {wf_.auto_cage_button[0], wf_.auto_cage_button[1]}}};
   j["control_source"] = has_editable_control() ? active().source : std::string();
-  j["vf"] = {{"strokes", scene_.vf_strokes.size()},
+  j["vf"] = {{"strokes", doc_.vf_strokes.size()},
              {"under", mode_info(vf_under_).method},
              {"on_deformation", scene_.vf_base_key.binding != nullptr},
              {"layered", deformed_layered_},
@@ -274,7 +275,7 @@ void App::workflow_state(json& j) const {
 }
 
 void App::workflow_quit() {
-  if (!autosaver_ || !autosaver_->dirty() || !scene_.mesh || !options_.screenshot_path.empty()) return;
+  if (!autosaver_ || !autosaver_->dirty() || !doc_.mesh || !options_.screenshot_path.empty()) return;
   try {
     const std::string p = write_recovery(make_session(wf_.session_path, true), wf_.session_path);
     std::cerr << "Unsaved changes are kept in " << p << "; the next start offers to restore them.\n";
@@ -289,10 +290,10 @@ bool App::ask_before_replacing(const LoadedScene& loaded) {
     return false;
   }
   // a new mesh over unsaved changes, or a cage or lattice over a posed one
-  const bool mesh_over_changes = loaded.mesh && scene_.mesh && wf_.dirty;
+  const bool mesh_over_changes = loaded.mesh && doc_.mesh && wf_.dirty;
   bool over_pose = false;
   if (!loaded.mesh && loaded.control) {
-    const ControlState& c = loaded.control_is_lattice ? scene_.lattice : scene_.cage;
+    const ControlState& c = loaded.control_is_lattice ? doc_.lattice : doc_.cage;
     over_pose = c.valid() && c.posed.rows() == c.rest->points.rows() && c.posed != c.rest->points;
   }
   if (!mesh_over_changes && !over_pose) return false;
@@ -358,15 +359,15 @@ void App::draw_replace_prompt() {
 
 App::DocSnapshot App::take_snapshot() const {
   DocSnapshot s;
-  s.mesh = scene_.mesh.get();
-  s.cage_version = scene_.cage.version;
-  s.lattice_version = scene_.lattice.version;
-  s.cage_posed = scene_.cage.posed;
-  s.lattice_posed = scene_.lattice.posed;
-  s.mode = ui_.mode;
-  s.grid = ui_.grid;
-  s.basis = ui_.basis;
-  s.keys = int(track_.keys().size());
+  s.mesh = doc_.mesh.get();
+  s.cage_version = doc_.cage.version;
+  s.lattice_version = doc_.lattice.version;
+  s.cage_posed = doc_.cage.posed;
+  s.lattice_posed = doc_.lattice.posed;
+  s.mode = doc_.mode;
+  s.grid = doc_.grid;
+  s.basis = doc_.basis;
+  s.keys = int(doc_.track.keys().size());
   s.undo = history_.undo_size();
   s.redo = history_.redo_size();
   s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
@@ -376,7 +377,7 @@ App::DocSnapshot App::take_snapshot() const {
 }
 
 void App::update_title() {
-  std::string name = wf_.session_path.empty() ? (scene_.mesh ? "untitled (" + scene_.mesh_name + ")" : "untitled")
+  std::string name = wf_.session_path.empty() ? (doc_.mesh ? "untitled (" + doc_.mesh_name + ")" : "untitled")
                                               : fs::path(wf_.session_path).filename().string();
   const std::string title = name + (wf_.dirty ? " *" : "") + " - cagedeform";
   if (title != wf_.title) {
@@ -388,16 +389,16 @@ void App::update_title() {
 // ------------------------------------------------------------------ sessions
 
 Session App::make_session(const std::string& session_path, bool recovery) {
-  if (!scene_.mesh) throw InvalidInput("there is nothing to save yet; open a mesh first.");
+  if (!doc_.mesh) throw InvalidInput("there is nothing to save yet; open a mesh first.");
   Session s;
-  s.mesh_path = scene_.mesh->path;
+  s.mesh_path = doc_.mesh->path;
   // in vector-field mode: the control and method under the strokes
   const bool ffd = active_which() == Which::Lattice;
-  ControlState& c = ffd ? scene_.lattice : scene_.cage;
-  s.method = mode_info(ui_.mode == Mode::VectorField ? vf_under_ : ui_.mode).method;
-  s.strokes = scene_.vf_strokes;
-  s.bind_options.grid = ui_.grid;
-  s.bind_options.basis = ui_.basis == 0 ? "bernstein" : "bspline";
+  ControlState& c = ffd ? doc_.lattice : doc_.cage;
+  s.method = mode_info(doc_.mode == Mode::VectorField ? vf_under_ : doc_.mode).method;
+  s.strokes = doc_.vf_strokes;
+  s.bind_options.grid = doc_.grid;
+  s.bind_options.basis = doc_.basis == 0 ? "bernstein" : "bspline";
   if (c.valid()) {
     s.control_kind = ffd ? "lattice" : "cage";
     std::error_code ec;
@@ -428,13 +429,13 @@ Session App::make_session(const std::string& session_path, bool recovery) {
   } else {
     s.control_kind = "none";
   }
-  s.keyframes = track_;
+  s.keyframes = doc_.track;
   s.keyframes.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
-  json editor = {{"mode", mode_info(ui_.mode).method},
+  json editor = {{"mode", mode_info(doc_.mode).method},
                  {"vf_under", mode_info(vf_under_).method},
                  {"auto_bind", ui_.auto_bind},
-                 {"lattice_dims", {ui_.lattice_dims[0], ui_.lattice_dims[1], ui_.lattice_dims[2]}},
-                 {"lattice_padding", ui_.lattice_padding},
+                 {"lattice_dims", {doc_.lattice_dims[0], doc_.lattice_dims[1], doc_.lattice_dims[2]}},
+                 {"lattice_padding", doc_.lattice_padding},
                  {"frame", wf_.frame},
                  {"first_frame", wf_.first_frame},
                  {"last_frame", wf_.last_frame},
@@ -462,7 +463,7 @@ void App::save_session_action(const std::string& path) {
   autosaver_.emplace(path, autosave_interval());
   autosaver_->mark_saved();
   wf_.dirty = false;
-  doc_ = take_snapshot();
+  saved_ = take_snapshot();
   last_save_folder_ = fs::path(path).parent_path().string();
   state_dirty_ = true;
   update_title();  // now, not next frame: the state file and the title agree
@@ -511,7 +512,7 @@ void App::open_session(const std::string& path, bool from_recovery) {
     return out;
   });
   pending_session_ = std::move(s);
-  pending_old_mesh_ = scene_.mesh.get();
+  pending_old_mesh_ = doc_.mesh.get();
   pending_session_path_ = source;
   pending_from_recovery_ = from_recovery;
   if (!from_recovery) config_.last_folder = fs::path(path).parent_path().string();
@@ -519,7 +520,7 @@ void App::open_session(const std::string& path, bool from_recovery) {
 
 void App::poll_session() {
   if (!pending_session_ || loader_.running() || pending_install_) return;
-  if (scene_.mesh && scene_.mesh.get() != pending_old_mesh_) {
+  if (doc_.mesh && doc_.mesh.get() != pending_old_mesh_) {
     act("Open session", [&] { apply_session(*pending_session_); });
   }
   pending_session_.reset();  // applied, or its files failed to load (the message is shown)
@@ -531,10 +532,10 @@ void App::apply_session(const Session& s) {
   // opens in vector-field mode, which shows them
   const Mode mode = mode_of_method(editor.value("mode", s.strokes.empty() ? s.method : std::string("vfield")));
   const Mode under = mode_of_method(editor.value("vf_under", s.method));
-  ui_.grid = s.bind_options.grid;
-  ui_.basis = s.bind_options.basis == "bspline" ? 1 : 0;
+  doc_.grid = s.bind_options.grid;
+  doc_.basis = s.bind_options.basis == "bspline" ? 1 : 0;
   ui_.auto_bind = editor.value("auto_bind", ui_.auto_bind);
-  ui_.lattice_padding = editor.value("lattice_padding", ui_.lattice_padding);
+  doc_.lattice_padding = editor.value("lattice_padding", doc_.lattice_padding);
   wf_.first_frame = editor.value("first_frame", wf_.first_frame);
   wf_.last_frame = std::max(wf_.first_frame, editor.value("last_frame", wf_.last_frame));
   wf_.frame = std::clamp(editor.value("frame", wf_.frame), wf_.first_frame, wf_.last_frame);
@@ -543,10 +544,10 @@ void App::apply_session(const Session& s) {
   ui_.falloff = std::clamp(editor.value("falloff", 0), 0, 2);
   ui_.mirror = editor.value("mirror", false);
   ui_.mirror_axis = std::clamp(editor.value("mirror_axis", 0), 0, 2);
-  track_ = s.keyframes;
-  wf_.interpolation = track_.interpolation() == Interpolation::CatmullRom ? 1 : 0;
+  doc_.track = s.keyframes;
+  wf_.interpolation = doc_.track.interpolation() == Interpolation::CatmullRom ? 1 : 0;
 
-  ControlState& c = s.control_kind == "lattice" ? scene_.lattice : scene_.cage;
+  ControlState& c = s.control_kind == "lattice" ? doc_.lattice : doc_.cage;
   if (c.valid() && s.control_kind != "none") {
     if (s.rest_points.rows() > 0 && !s.rest_edited &&
         (s.rest_points.rows() != c.rest->points.rows() ||
@@ -573,22 +574,23 @@ void App::apply_session(const Session& s) {
   ui_.prompt_no_cage = false;
   // the strokes apply on top of the under mode's deformation: bind it first,
   // enter vector-field mode when the binding is there (workflow_frame)
-  scene_.vf_strokes = s.strokes;
+  doc_.vf_strokes = s.strokes;
   scene_.vf_base = scene_.vf_positions = MatrixX3d();
   scene_.vf_base_key = {};
   const Mode first = mode == Mode::VectorField ? (under == Mode::VectorField ? Mode::Mvc : under) : mode;
-  if (ui_.mode == Mode::VectorField) ui_.mode = first;  // leave it without recording an under mode
-  if (first != ui_.mode) set_mode(first);
+  if (doc_.mode == Mode::VectorField) doc_.mode = first;  // leave it without recording an under mode
+  if (first != doc_.mode) set_mode(first);
   vf_under_ = first == Mode::VectorField ? Mode::Mvc : (mode == Mode::VectorField ? first : under);
   pending_vf_entry_ = mode == Mode::VectorField;
   control_positions_dirty_ = control_topology_dirty_ = control_colors_dirty_ = deform_dirty_ = true;
+  doc_.touch();
   if (ui_.auto_bind || pending_vf_entry_) request_bind();
 
   wf_.session_path = pending_session_path_;
   autosaver_.emplace(wf_.session_path, autosave_interval());
   wf_.dirty = pending_from_recovery_;
   if (pending_from_recovery_) autosaver_->mark_changed();
-  doc_ = take_snapshot();
+  saved_ = take_snapshot();
   state_dirty_ = true;
   notify(pending_from_recovery_ ? "Restored the unsaved work." : "Opened the session " + pending_session_path_);
 }

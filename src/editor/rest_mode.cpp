@@ -37,7 +37,7 @@ void push_rest_edit(History& history, LevelsUi& lv, MatrixX3d before, MatrixX3d 
 }  // namespace
 
 void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding) {
-  ControlState& c = scene_.cage;
+  ControlState& c = doc_.cage;
   auto rest = std::make_shared<Control>(*c.rest);
   rest->points = points;
   c.rest = rest;
@@ -50,20 +50,21 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   } else {
     request_bind();
   }
-  auto mesh = scene_.mesh;
+  auto mesh = doc_.mesh;
   lv_.findings_version = c.version;
   lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, c.version);
   deform_dirty_ = control_positions_dirty_ = mesh_colors_dirty_ = state_dirty_ = true;
   lv_.ghost_dirty = true;
+  doc_.touch();
 }
 
 void App::rest_mode_frame() {
-  ControlState& c = scene_.cage;
+  ControlState& c = doc_.cage;
   if (auto r = lv_.checker.poll()) {
     if (r->value && r->tag == c.version) lv_.findings = *r->value;
     state_dirty_ = true;
   }
-  if (!lv_.rest_mode || !c.valid() || !scene_.mesh || ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField ||
+  if (!lv_.rest_mode || !c.valid() || !doc_.mesh || doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField ||
       parent_editing() || local_editing()) {
     lv_.rest_seen = c.posed;
     return;
@@ -92,7 +93,7 @@ void App::rest_mode_frame() {
 }
 
 bool App::rest_undo(Edit& e, bool redo) {
-  ControlState& c = scene_.cage;
+  ControlState& c = doc_.cage;
   // valid while the rest is the shape the edit left (undo) or started from (redo)
   const auto it = lv_.rest_extras.find(e.version);
   if (!c.valid() || it == lv_.rest_extras.end() || !same(c.rest->points, redo ? e.before : e.after)) return false;
@@ -114,10 +115,10 @@ bool App::rest_undo(Edit& e, bool redo) {
 }
 
 void App::apply_pose_as_rest_action() {
-  ControlState& c = scene_.cage;
-  if (!c.valid() || !scene_.mesh) throw InvalidInput("open a mesh and a cage first; there is no pose to apply.");
+  ControlState& c = doc_.cage;
+  if (!c.valid() || !doc_.mesh) throw InvalidInput("open a mesh and a cage first; there is no pose to apply.");
   MatrixX3d applied = MatrixX3d::Zero(c.size(), 3);
-  if (parent_.valid() && lv_.fine_version == c.version && lv_.applied.rows() == c.size()) applied = lv_.applied;
+  if (doc_.parent.valid() && lv_.fine_version == c.version && lv_.applied.rows() == c.size()) applied = lv_.applied;
   const MatrixX3d rest = c.posed - applied;  // the cage's own pose
   if (same(rest, c.rest->points)) {
     notify("The cage is at its rest shape already.");
@@ -132,7 +133,7 @@ void App::apply_pose_as_rest_action() {
 }
 
 void App::rest_draw_panel() {
-  if (parent_editing() || !scene_.cage.valid()) return;
+  if (parent_editing() || !doc_.cage.valid()) return;
   bool on = lv_.rest_mode;
   if (ImGui::Checkbox("Edit rest shape", &on)) levels_shortcut({GLFW_KEY_R, GLFW_MOD_CONTROL});
   ImGui::SameLine();

@@ -60,7 +60,8 @@ void App::write_state_file() {
   const glm::dmat4 M = camera_.view_projection(vp);
   std::vector<double> m(glm::value_ptr(M), glm::value_ptr(M) + 16);
   j["view_projection"] = m;  // column-major
-  j["mode"] = mode_info(ui_.mode).method;
+  j["mode"] = mode_info(doc_.mode).method;
+  j["revision"] = doc_.revision();
   j["bound"] = binding_usable();
   j["binding_method"] = bind_.binding() ? bind_.binding()->method : "";
   j["binding_grid"] = bind_.binding() ? bind_.grid() : 0;
@@ -122,8 +123,8 @@ void App::write_state_file() {
     }
   }
   j["shader_dir"] = shader_dir_;
-  if (scene_.mesh) {
-    j["mesh_path"] = scene_.mesh->path;
+  if (doc_.mesh) {
+    j["mesh_path"] = doc_.mesh->path;
     // not while a drag runs: its JSON takes longer than the frame (a
     // snapshot with it follows the release)
     if (ui_.drag == UiState::Drag::None && !modal_.active()) {

@@ -59,7 +59,7 @@ void App::draw_timeline() {
     const float grab = std::max(slider / (range + 1.0f), style.GrabMinSize);
     const float x0 = a.x + pad + grab * 0.5f, usable = slider - grab;
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    for (const auto& k : track_.keys()) {
+    for (const auto& k : doc_.track.keys()) {
       if (k.frame < wf_.first_frame || k.frame > wf_.last_frame) continue;
       const float x = x0 + (range > 0 ? usable * float(k.frame - wf_.first_frame) / range : 0.0f);
       const float y = b.y - 4 * s, r = 4 * s;
@@ -86,7 +86,7 @@ void App::draw_timeline() {
   ImGui::BeginDisabled(!editable);
   if (ImGui::Button("Set key (K)")) act("Set key", [&] { set_key_action(); });
   ImGui::SameLine();
-  const bool has_key = std::any_of(track_.keys().begin(), track_.keys().end(),
+  const bool has_key = std::any_of(doc_.track.keys().begin(), doc_.track.keys().end(),
                                    [&](const Keyframe& k) { return k.frame == wf_.frame; });
   ImGui::BeginDisabled(!has_key);
   if (ImGui::Button("Delete key")) act("Delete key", [&] { delete_key_action(); });
@@ -97,8 +97,9 @@ void App::draw_timeline() {
   const char* interp[] = {"Linear", "Catmull-Rom"};
   ImGui::SetNextItemWidth(120 * s);
   if (ImGui::Combo("##interp", &wf_.interpolation, interp, 2)) {
-    track_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
+    doc_.track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
     ++track_edits_;
+    doc_.touch();
     set_frame(wf_.frame);
   }
   ImGui::SameLine();
@@ -109,18 +110,18 @@ void App::draw_timeline() {
     ImGui::SameLine();
     if (ImGui::Button("Cancel##sequence")) sequence_task_.cancel();
   } else {
-    ImGui::BeginDisabled(track_.empty() || !binding_usable());
+    ImGui::BeginDisabled(doc_.track.empty() || !binding_usable());
     if (ImGui::Button("Export sequence...")) open_browser(FilePurpose::ExportSequence);
     wf_.export_button[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
     wf_.export_button[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-      ImGui::SetTooltip(track_.empty() ? "Set a key first." : "One OBJ per frame from start to end; #### is the frame.");
+      ImGui::SetTooltip(doc_.track.empty() ? "Set a key first." : "One OBJ per frame from start to end; #### is the frame.");
     ImGui::EndDisabled();
   }
   // the count where it fits whole (a narrow window has no room for it; the
   // keys still show on the track)
   char keys[32];
-  std::snprintf(keys, sizeof keys, "%zu keys", track_.keys().size());
+  std::snprintf(keys, sizeof keys, "%zu keys", doc_.track.keys().size());
   ImGui::SameLine();
   if (ImGui::GetContentRegionAvail().x >= ImGui::CalcTextSize(keys).x) ImGui::TextDisabled("%s", keys);
   ImGui::End();
@@ -129,13 +130,14 @@ void App::draw_timeline() {
 void App::set_frame(double f) {
   wf_.frame = int(std::floor(f + 1e-9));
   state_dirty_ = true;
-  if (track_.empty() || !has_editable_control()) return;
+  if (doc_.track.empty() || !has_editable_control()) return;
   ControlState& c = bound_control();
-  if (track_.num_points() != c.size()) return;
-  c.posed = track_.evaluate(f);
+  if (doc_.track.num_points() != c.size()) return;
+  c.posed = doc_.track.evaluate(f);
+  doc_.touch();
   control_positions_dirty_ = deform_dirty_ = true;
   // a pose from the track is not an edit of the document
-  (ui_.mode == Mode::Ffd ? doc_.lattice_posed : doc_.cage_posed) = c.posed;
+  (doc_.mode == Mode::Ffd ? saved_.lattice_posed : saved_.cage_posed) = c.posed;
 }
 
 // Keeps a changed track on the undo history (Ctrl+Z brings the old keys back;
@@ -146,24 +148,25 @@ void App::push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::stri
   e.version = 0;
   e.label = std::move(label);
   e.track_before = std::move(before);
-  e.track_after = std::make_shared<const KeyframeTrack>(track_);
+  e.track_after = std::make_shared<const KeyframeTrack>(doc_.track);
   push_history(std::move(e));
   ++track_edits_;
+  doc_.touch();
   state_dirty_ = true;
 }
 
 void App::set_key_action() {
   if (!has_editable_control()) throw InvalidInput("keys pose a cage or a lattice; open or make one first.");
-  auto before = std::make_shared<const KeyframeTrack>(track_);
-  track_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
-  track_.set_key(wf_.frame, bound_control().posed);
+  auto before = std::make_shared<const KeyframeTrack>(doc_.track);
+  doc_.track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
+  doc_.track.set_key(wf_.frame, bound_control().posed);
   push_track_edit(std::move(before), "the key at frame " + std::to_string(wf_.frame));
   notify("Key set at frame " + std::to_string(wf_.frame) + ".");
 }
 
 void App::delete_key_action() {
-  auto before = std::make_shared<const KeyframeTrack>(track_);
-  if (!track_.remove_key(wf_.frame)) {
+  auto before = std::make_shared<const KeyframeTrack>(doc_.track);
+  if (!doc_.track.remove_key(wf_.frame)) {
     notify("There is no key at frame " + std::to_string(wf_.frame) + ".");
     return;
   }
@@ -199,17 +202,17 @@ void App::advance_playback() {
 }
 
 void App::export_sequence(const std::string& pattern) {
-  if (track_.empty()) throw InvalidInput("the timeline has no keys; set one with K before exporting a sequence.");
+  if (doc_.track.empty()) throw InvalidInput("the timeline has no keys; set one with K before exporting a sequence.");
   if (!binding_usable()) throw InvalidInput("the control is not bound yet; bind it before exporting a sequence.");
   const Deformer* d = find_deformer(bind_.binding()->method);
   if (!d) throw InvalidInput("the method " + bind_.binding()->method + " is not available in this build.");
-  auto mesh = scene_.mesh;
+  auto mesh = doc_.mesh;
   auto binding = bind_.binding();
   auto rest = bound_control().rest;
-  KeyframeTrack track = track_;
+  KeyframeTrack track = doc_.track;
   track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
   const int first = wf_.first_frame, last = wf_.last_frame;
-  const std::vector<VfStroke> strokes = scene_.vf_strokes;  // on top of every frame, as the session replays
+  const std::vector<VfStroke> strokes = doc_.vf_strokes;  // on top of every frame, as the session replays
   sequence_task_.start([=](Progress& p) {
     return export_frame_sequence(*mesh, *d, *binding, *rest, track, first, last, pattern, p, &strokes);
   });

@@ -43,17 +43,17 @@ void App::draw_menu() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("Open session...", "Ctrl+O")) open_browser(FilePurpose::OpenSession);
-    if (ImGui::MenuItem("Save session", "Ctrl+S", false, scene_.mesh != nullptr)) save_session_or_ask();
-    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, scene_.mesh != nullptr))
+    if (ImGui::MenuItem("Save session", "Ctrl+S", false, doc_.mesh != nullptr)) save_session_or_ask();
+    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S", false, doc_.mesh != nullptr))
       open_browser(FilePurpose::SaveSession);
     ImGui::Separator();
     if (ImGui::MenuItem("Open mesh...")) open_browser(FilePurpose::OpenMesh);
-    if (ImGui::MenuItem("Open cage or lattice...", "Ctrl+Shift+O", false, scene_.mesh != nullptr))
+    if (ImGui::MenuItem("Open cage or lattice...", "Ctrl+Shift+O", false, doc_.mesh != nullptr))
       open_browser(FilePurpose::OpenCage);
     if (ImGui::MenuItem("Open pose (the cage or lattice, moved)...", nullptr, false, has_editable_control()))
       open_browser(FilePurpose::OpenPose);
     if (ImGui::MenuItem("Add local cage...", nullptr, false,
-                        scene_.cage.valid() && ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField))
+                        doc_.cage.valid() && doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField))
       open_browser(FilePurpose::OpenLocalCage);
     if (ImGui::BeginMenu("Open recent", !config_.recent_files.empty())) {
       for (const auto& r : config_.recent_files) {
@@ -62,18 +62,18 @@ void App::draw_menu() {
       }
       ImGui::EndMenu();
     }
-    if (ImGui::MenuItem("Box cage around the mesh", nullptr, false, scene_.mesh != nullptr))
+    if (ImGui::MenuItem("Box cage around the mesh", nullptr, false, doc_.mesh != nullptr))
       act("Box cage", [&] { make_box_cage_action(); });
-    if (ImGui::MenuItem("Make cage (automatic)", nullptr, false, scene_.mesh != nullptr && !auto_cage_task_.running()))
+    if (ImGui::MenuItem("Make cage (automatic)", nullptr, false, doc_.mesh != nullptr && !auto_cage_task_.running()))
       act("Make cage", [&] { make_auto_cage_action(); });
     ImGui::Separator();
-    if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, scene_.mesh != nullptr))
+    if (ImGui::MenuItem("Export deformed OBJ...", "Ctrl+E", false, doc_.mesh != nullptr))
       open_browser(FilePurpose::ExportObj);
     if (ImGui::MenuItem("Export posed cage or lattice...", "Ctrl+Alt+E", false, active().valid()))
       open_browser(FilePurpose::ExportPosedControl);
     if (ImGui::MenuItem("Export weights (.npy)...", "Ctrl+Shift+E", false, bind_.binding() != nullptr))
       open_browser(FilePurpose::ExportWeights);
-    if (ImGui::MenuItem("Export sequence...", nullptr, false, !track_.empty() && binding_usable()))
+    if (ImGui::MenuItem("Export sequence...", nullptr, false, !doc_.track.empty() && binding_usable()))
       open_browser(FilePurpose::ExportSequence);
     if (ImGui::MenuItem("Screenshot (PNG)...", "F12")) open_browser(FilePurpose::Screenshot);
     ImGui::Separator();
@@ -91,6 +91,7 @@ void App::draw_menu() {
       auto& c = active();
       const MatrixX3d before = c.posed;
       c.posed = c.rest->points;
+      doc_.touch();
       push_edit(before, "Reset pose");
       control_positions_dirty_ = deform_dirty_ = true;
     }
@@ -99,7 +100,7 @@ void App::draw_menu() {
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame selection", "F")) frame_selection(false);
     if (ImGui::MenuItem("Frame all", "Home")) frame_selection(true);
-    if (ImGui::MenuItem("Reset camera") && scene_.mesh) {
+    if (ImGui::MenuItem("Reset camera") && doc_.mesh) {
       camera_.reset(camera_.target, camera_.scene_radius / 1.6 * 1.15);
       frame_selection(true);
     }
@@ -139,7 +140,7 @@ void App::draw_side_panel() {
   for (const auto& m : modes()) {
     const bool available = m.mode == Mode::VectorField || find_deformer(m.method) != nullptr;
     ImGui::BeginDisabled(!available);
-    if (ImGui::RadioButton(m.label, ui_.mode == m.mode)) set_mode(m.mode);
+    if (ImGui::RadioButton(m.label, doc_.mode == m.mode)) set_mode(m.mode);
     ImGui::EndDisabled();
     ImGui::SameLine(ImGui::GetContentRegionAvail().x - 10.0f * ui_.ui_scale);
     ImGui::TextDisabled("%s", m.key);
@@ -150,73 +151,79 @@ void App::draw_side_panel() {
   levels_draw_panel();
 
   // ---- parameters of the mode
-  if (ui_.mode == Mode::Ffd) {
+  if (doc_.mode == Mode::Ffd) {
     ImGui::TextDisabled("LATTICE");
-    int dims[3] = {ui_.lattice_dims[0], ui_.lattice_dims[1], ui_.lattice_dims[2]};
+    int dims[3] = {doc_.lattice_dims[0], doc_.lattice_dims[1], doc_.lattice_dims[2]};
     ImGui::SetNextItemWidth(-1);
     ImGui::SliderInt3("##dims", dims, 1, 12, "%d cells");
-    if (ImGui::IsItemDeactivatedAfterEdit() || (!ImGui::IsItemActive() && (dims[0] != ui_.lattice_dims[0] ||
-                                                                           dims[1] != ui_.lattice_dims[1] ||
-                                                                           dims[2] != ui_.lattice_dims[2]))) {
-      std::copy(dims, dims + 3, ui_.lattice_dims);
+    if (ImGui::IsItemDeactivatedAfterEdit() || (!ImGui::IsItemActive() && (dims[0] != doc_.lattice_dims[0] ||
+                                                                           dims[1] != doc_.lattice_dims[1] ||
+                                                                           dims[2] != doc_.lattice_dims[2]))) {
+      doc_.set_lattice_dims({dims[0], dims[1], dims[2]});
       act("Lattice", [&] {
         make_lattice(false);
         if (ui_.auto_bind) request_bind();
       });
     } else {
-      std::copy(dims, dims + 3, ui_.lattice_dims);
+      doc_.set_lattice_dims({dims[0], dims[1], dims[2]});
     }
     const char* bases[] = {"Bernstein (Sederberg-Parry)", "Cubic B-spline"};
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::Combo("##basis", &ui_.basis, bases, 2) && ui_.auto_bind) request_bind();
+    int basis = doc_.basis;
+    if (ImGui::Combo("##basis", &basis, bases, 2)) {
+      doc_.set_basis(basis);
+      if (ui_.auto_bind) request_bind();
+    }
     ImGui::SetNextItemWidth(-70);
-    ImGui::SliderFloat("padding", &ui_.lattice_padding, 0.0f, 0.3f, "%.2f");
+    float padding = doc_.lattice_padding;
+    if (ImGui::SliderFloat("padding", &padding, 0.0f, 0.3f, "%.2f")) doc_.set_lattice_padding(padding);
     if (ImGui::IsItemDeactivatedAfterEdit()) act("Lattice", [&] {
         make_lattice(false);
         if (ui_.auto_bind) request_bind();
       });
-  } else if (ui_.mode == Mode::Harmonic) {
+  } else if (doc_.mode == Mode::Harmonic) {
     ImGui::TextDisabled("HARMONIC");
     ImGui::SetNextItemWidth(-70);
-    ImGui::SliderInt("grid", &ui_.grid, 16, 256, "%d cells");
+    int grid = doc_.grid;
+    if (ImGui::SliderInt("grid", &grid, 16, 256, "%d cells")) doc_.set_grid(grid);
     // asked of the slider itself, before the help marker becomes the last item
     if (ImGui::IsItemDeactivatedAfterEdit() && ui_.auto_bind) request_bind();
     const ImVec2 g0 = ImGui::GetItemRectMin(), g1 = ImGui::GetItemRectMax();
     ui_.grid_field[0] = 0.5f * (g0.x + g1.x);
     ui_.grid_field[1] = 0.5f * (g0.y + g1.y);
     help_marker("Cells on the longest side of the cage's box. 64 is quick; 128 and more are smooth but slow.");
-  } else if (ui_.mode == Mode::VectorField) {
+  } else if (doc_.mode == Mode::VectorField) {
     vf_draw_panel();
-  } else if (ui_.mode == Mode::Mvc || ui_.mode == Mode::Green) {
-    ImGui::TextDisabled(ui_.mode == Mode::Mvc ? "MEAN VALUE COORDINATES" : "GREEN COORDINATES");
-    ImGui::TextWrapped(ui_.mode == Mode::Mvc ? "Closed-form weights; smooth, may be negative in concave parts."
+  } else if (doc_.mode == Mode::Mvc || doc_.mode == Mode::Green) {
+    ImGui::TextDisabled(doc_.mode == Mode::Mvc ? "MEAN VALUE COORDINATES" : "GREEN COORDINATES");
+    ImGui::TextWrapped(doc_.mode == Mode::Mvc ? "Closed-form weights; smooth, may be negative in concave parts."
                                              : "Vertex and face-normal weights; near-conformal, keeps details.");
-  } else if (ui_.mode == Mode::Qmvc) {
+  } else if (doc_.mode == Mode::Qmvc) {
     ImGui::TextDisabled("QUAD MEAN VALUE COORDINATES");
     ImGui::TextWrapped("Bilinear on each quad as drawn: no diagonal is chosen for you.");
-  } else if (ui_.mode == Mode::Qgc) {
+  } else if (doc_.mode == Mode::Qgc) {
     ImGui::TextDisabled("QUAD GREEN COORDINATES");
     ImGui::TextWrapped("Green coordinates on each quad as drawn (bilinear, four normal weights per quad): "
                        "near-conformal, no diagonal chosen for you.");
-  } else if (ui_.mode == Mode::Wachspress) {
+  } else if (doc_.mode == Mode::Wachspress) {
     ImGui::TextDisabled("WACHSPRESS COORDINATES");
     ImGui::TextWrapped("Rational, positive weights for convex cages (trilinear on a box); only the "
                        "cage's corners move the mesh.");
-  } else if (ui_.mode == Mode::Biharmonic || ui_.mode == Mode::BiharmonicExact) {
+  } else if (doc_.mode == Mode::Biharmonic || doc_.mode == Mode::BiharmonicExact) {
     ImGui::TextDisabled("BIHARMONIC COORDINATES");
-    ImGui::TextWrapped(ui_.mode == Mode::Biharmonic
+    ImGui::TextWrapped(doc_.mode == Mode::Biharmonic
                            ? "Vertex and face-normal weights with smooth bends (closed form, 2024); rigid motions exact."
                            : "Biharmonic, with normals moved by the cage's affine fit: affine maps exact.");
   }
-  if (ui_.mode != Mode::VectorField && !scene_.vf_strokes.empty()) {
-    const int n = int(scene_.vf_strokes.size());
+  if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty()) {
+    const int n = int(doc_.vf_strokes.size());
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.4f, 1.0f));
     ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation (hidden while you drag the gizmo "
                        "or play; edit %s in mode 5).",
                        n, n == 1 ? " applies" : "s apply", n == 1 ? "it" : "them");
     ImGui::PopStyleColor();
   }
-  if (ui_.mode != Mode::Ffd && ui_.mode != Mode::VectorField) {
+  if (doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField) {
     if (ImGui::Button("Box cage")) act("Box cage", [&] { make_box_cage_action(); });
     ImGui::SameLine();
     if (ImGui::Button("Open cage...")) open_browser(FilePurpose::OpenCage);
@@ -225,7 +232,7 @@ void App::draw_side_panel() {
   ImGui::Spacing();
 
   // ---- bind
-  if (ui_.mode != Mode::VectorField) {
+  if (doc_.mode != Mode::VectorField) {
   ImGui::TextDisabled("BIND");
   if (ImGui::Button("Bind", ImVec2(80.0f * ui_.ui_scale, 0))) request_bind();
   ImGui::SameLine();
@@ -267,7 +274,7 @@ void App::draw_side_panel() {
   if (has_editable_control()) {
     auto& c = active();
     ImGui::TextDisabled("SELECTION");
-    ImGui::Text("%d of %d %s selected", c.num_selected(), c.size(), ui_.mode == Mode::Ffd ? "lattice points" : "cage vertices");
+    ImGui::Text("%d of %d %s selected", c.num_selected(), c.size(), doc_.mode == Mode::Ffd ? "lattice points" : "cage vertices");
     if (ImGui::RadioButton("Move (W)", gizmo_.mode == GizmoMode::Translate)) gizmo_.mode = GizmoMode::Translate;
     ImGui::SameLine();
     if (ImGui::RadioButton("Rotate (E)", gizmo_.mode == GizmoMode::Rotate)) gizmo_.mode = GizmoMode::Rotate;
@@ -358,12 +365,12 @@ void App::draw_status_bar() {
   ImGui::Begin("##status", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
-  if (scene_.mesh) {
-    ImGui::Text("%s  %d vertices  %d triangles", scene_.mesh_name.c_str(), scene_.mesh->num_vertices(),
-                scene_.mesh->num_faces());
+  if (doc_.mesh) {
+    ImGui::Text("%s  %d vertices  %d triangles", doc_.mesh_name.c_str(), doc_.mesh->num_vertices(),
+                doc_.mesh->num_faces());
     ImGui::SameLine();
     if (has_editable_control())
-      ImGui::Text("|  %s: %d points", ui_.mode == Mode::Ffd ? "lattice" : "cage", active().size());
+      ImGui::Text("|  %s: %d points", doc_.mode == Mode::Ffd ? "lattice" : "cage", active().size());
     ImGui::SameLine();
     if (outside_count() > 0) {
       ImGui::TextColored(ImVec4(kMarkerColor.r, kMarkerColor.g, kMarkerColor.b, 1.0f), "|  %d outside the cage",
@@ -371,7 +378,7 @@ void App::draw_status_bar() {
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Mesh vertices outside the rest %s, drawn as orange points (View menu). What the method\n"
                           "does with them is in the Bind section; fit the cage with Edit rest shape (Ctrl+R).",
-                          ui_.mode == Mode::Ffd ? "lattice" : "cage");
+                          doc_.mode == Mode::Ffd ? "lattice" : "cage");
       ImGui::SameLine();
     }
     ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", bind_.seconds(), ui_.deform_ms,
@@ -498,7 +505,7 @@ void App::draw_popups() {
       ImGui::CloseCurrentPopup();
     }
     if (ImGui::Button("Make cage (automatic, then MVC)", ImVec2(300 * ui_.ui_scale, 0))) {
-      if (ui_.mode == Mode::Ffd || ui_.mode == Mode::VectorField) set_mode(Mode::Mvc);
+      if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) set_mode(Mode::Mvc);
       act("Make cage", [&] { make_auto_cage_action(); });
       ImGui::CloseCurrentPopup();
     }

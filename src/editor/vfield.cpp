@@ -26,9 +26,9 @@ glm::dvec3 to_glm(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 void App::vf_enter() {
-  if (!scene_.mesh) return;
-  if (scene_.vf_positions.rows() != scene_.mesh->num_vertices()) {
-    const double diag = bounding_box(scene_.mesh->V).diagonal();
+  if (!doc_.mesh) return;
+  if (scene_.vf_positions.rows() != doc_.mesh->num_vertices()) {
+    const double diag = bounding_box(doc_.mesh->V).diagonal();
     vf_.tool.r_inner = 0.06 * diag;
     vf_.tool.r_outer = 0.16 * diag;
     vf_.placed = false;
@@ -44,17 +44,17 @@ MatrixX3d App::vf_replay(const std::vector<VfStroke>& strokes) const {
 }
 
 void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positions) {
-  scene_.vf_strokes = std::move(strokes);
-  const int nv = scene_.mesh ? scene_.mesh->num_vertices() : 0;
+  doc_.set_strokes(std::move(strokes));
+  const int nv = doc_.mesh ? doc_.mesh->num_vertices() : 0;
   if (positions) {
     scene_.vf_positions = *positions;
   } else if (scene_.vf_base.rows() == nv && nv > 0) {
-    scene_.vf_positions = vf_replay(scene_.vf_strokes);
+    scene_.vf_positions = vf_replay(doc_.vf_strokes);
   } else {  // no base yet: vf_update_base computes both when mode 5 is entered
     scene_.vf_positions = MatrixX3d();
     scene_.vf_base_key = {};
   }
-  if (nv > 0 && scene_.vf_positions.rows() == nv) scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+  if (nv > 0 && scene_.vf_positions.rows() == nv) scene_.vf_volume = mesh_volume(scene_.vf_positions, doc_.mesh->F);
   deform_dirty_ = state_dirty_ = true;
 }
 
@@ -63,10 +63,10 @@ void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positio
 // computes it), else the rest mesh. Recomputed (and the strokes replayed on it) only
 // when the binding, the control or its pose changed since.
 void App::vf_update_base() {
-  if (!scene_.mesh) return;
+  if (!doc_.mesh) return;
   const ControlState& c = active();
   Scene::VfBaseKey key;
-  key.mesh = scene_.mesh.get();
+  key.mesh = doc_.mesh.get();
   const bool bound = binding_fits(c, active_which());
   // with local cages: the stack's deformation, as the session replays it
   const bool stacked = bound && stack_usable();
@@ -80,10 +80,10 @@ void App::vf_update_base() {
         key.posed.bottomRows(l.state.size()) = l.state.posed;
       }
   }
-  if (key == scene_.vf_base_key && scene_.vf_base.rows() == scene_.mesh->num_vertices()) return;
+  if (key == scene_.vf_base_key && scene_.vf_base.rows() == doc_.mesh->num_vertices()) return;
   const double t0 = glfwGetTime();
   if (!(bound && (stacked ? deform_mesh(scene_.vf_base) : deform_bound(c, scene_.vf_base)))) {
-    scene_.vf_base = scene_.mesh->V;
+    scene_.vf_base = doc_.mesh->V;
     if (c.valid() && c.posed != c.rest->points)
       notify("The control is posed but not bound, so the vector-field tool works on the undeformed mesh; "
              "bind it first (Ctrl+B in its mode) to edit on top of the pose.",
@@ -91,20 +91,20 @@ void App::vf_update_base() {
   }
   scene_.vf_base_key = std::move(key);
   ++scene_.vf_base_serial;
-  scene_.vf_volume0 = mesh_volume(scene_.vf_base, scene_.mesh->F);
-  vf_set_strokes(std::move(scene_.vf_strokes), nullptr);
-  if (!scene_.vf_strokes.empty())
-    notify("Applied " + std::to_string(scene_.vf_strokes.size()) + " vector-field stroke" +
-           (scene_.vf_strokes.size() == 1 ? "" : "s") + " on top of the current deformation (" +
+  scene_.vf_volume0 = mesh_volume(scene_.vf_base, doc_.mesh->F);
+  vf_set_strokes(std::move(doc_.vf_strokes), nullptr);
+  if (!doc_.vf_strokes.empty())
+    notify("Applied " + std::to_string(doc_.vf_strokes.size()) + " vector-field stroke" +
+           (doc_.vf_strokes.size() == 1 ? "" : "s") + " on top of the current deformation (" +
            std::to_string(int(std::lround((glfwGetTime() - t0) * 1000))) + " ms).");
 }
 
 bool App::pick_mesh(glm::dvec2 m, glm::dvec3& hit) const {
-  if (!scene_.mesh) return false;
+  if (!doc_.mesh) return false;
   const Ray r = camera_.ray(m.x, m.y, ui_.viewport);
   // the drawn positions are relative to the render origin: so is the ray
   const Eigen::Vector3d o = to_eigen(r.origin) - scene_.origin.o.transpose(), d = to_eigen(r.dir);
-  const auto& F = scene_.mesh->F;
+  const auto& F = doc_.mesh->F;
   const auto& P = scene_.deformed;
   double best = std::numeric_limits<double>::infinity();
   for (int f = 0; f < F.rows(); ++f) {  // Moller-Trumbore
@@ -143,9 +143,10 @@ bool App::vf_handle_input() {
     if (!io.MouseDown[0]) {
       vf_.stroking = false;
       if (!vf_.stroke.steps.empty() && !vf_.level_set) {
-        auto before = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
-        scene_.vf_strokes.push_back(std::move(vf_.stroke));
-        auto after = std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes);
+        auto before = std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes);
+        doc_.vf_strokes.push_back(std::move(vf_.stroke));
+        doc_.touch();
+        auto after = std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes);
         push_history({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
                       "Vector-field stroke", std::move(before), std::move(after), nullptr, nullptr});
       }
@@ -189,7 +190,7 @@ bool App::vf_handle_input() {
         vf_.last_step_ms = (glfwGetTime() - t0) * 1000.0;
         ++vf_.steps;
         if (res.moved > 0) {
-          scene_.vf_volume = mesh_volume(scene_.vf_positions, scene_.mesh->F);
+          scene_.vf_volume = mesh_volume(scene_.vf_positions, doc_.mesh->F);
           deform_dirty_ = true;
         }
         overlay_dirty_ = true;
@@ -260,7 +261,7 @@ void App::vf_update_overlay() {
   overlay_dirty_ = false;
   ++upload_count_;
   std::vector<float> xyz, rgba;
-  if (ui_.mode == Mode::VectorField && vf_.placed) {
+  if (doc_.mode == Mode::VectorField && vf_.placed) {
     const int nu = 32, nv = 16;
     auto sphere = [&](double radius, const float col[4]) {
       auto p = [&](int i, int j) -> Eigen::Vector3d {
@@ -310,7 +311,7 @@ void App::vf_draw_panel() {
   ImGui::SameLine();
   ImGui::RadioButton("Twist", &kind, int(VfToolKind::Twist));
   vf_.tool.kind = VfToolKind(kind);
-  const double diag = scene_.mesh ? bounding_box(scene_.mesh->V).diagonal() : 1.0;
+  const double diag = doc_.mesh ? bounding_box(doc_.mesh->V).diagonal() : 1.0;
   float ri = float(vf_.tool.r_inner), ro = float(vf_.tool.r_outer);
   ImGui::SetNextItemWidth(-90);
   if (ImGui::SliderFloat("inner r", &ri, 0.0f, float(0.5 * diag), "%.3f")) {
@@ -331,15 +332,15 @@ void App::vf_draw_panel() {
     ImGui::Text("Drift %+.4f %%   last stroke %+.4f %%", drift, scene_.stroke_volume0 != 0 ? stroke : 0.0);
     ImGui::Text("Step %.1f ms, %d steps", vf_.last_step_ms, vf_.steps);
   }
-  const int n = int(scene_.vf_strokes.size());
+  const int n = int(doc_.vf_strokes.size());
   if (scene_.vf_base_key.binding)
     ImGui::TextWrapped("%d stroke%s on top of the %s deformation", n, n == 1 ? "" : "s", mode_info(vf_under_).label);
   else
     ImGui::TextWrapped("%d stroke%s on the undeformed mesh", n, n == 1 ? "" : "s");
   ImGui::BeginDisabled(n == 0);
-  if (ImGui::Button("Remove the strokes") && scene_.mesh) {
+  if (ImGui::Button("Remove the strokes") && doc_.mesh) {
     history_.push({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
-                   std::make_shared<const std::vector<VfStroke>>(scene_.vf_strokes),
+                   std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes),
                    std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
     vf_set_strokes({}, &scene_.vf_base);
   }

@@ -39,10 +39,10 @@ void App::ls_set_enabled(bool on) {
   ls_pending_ = VfStroke{};
   ls_view_.reset();
   ls_upload();
-  if (!on || !scene_.mesh) return;
+  if (!on || !doc_.mesh) return;
 #ifdef CAGEDEFORM_HAVE_LEVELSET
-  const MatrixX3d V = scene_.vf_positions.rows() == scene_.mesh->num_vertices() ? scene_.vf_positions : scene_.mesh->V;
-  const MatrixX3i F = scene_.mesh->F;
+  const MatrixX3d V = scene_.vf_positions.rows() == doc_.mesh->num_vertices() ? scene_.vf_positions : doc_.mesh->V;
+  const MatrixX3i F = doc_.mesh->F;
   const double voxel = bounding_box(V).diagonal() / double(vf_.ls_voxels_per_diagonal);
   ls_task_.start([V, F, voxel](Progress& p) {
     p.set_stage("voxelising");
@@ -104,7 +104,7 @@ void App::ls_poll() {
 
 void App::ls_upload() {
   std::vector<float> xyz, rgba;
-  if (ls_view_ && vf_.level_set && ui_.mode == Mode::VectorField) {
+  if (ls_view_ && vf_.level_set && doc_.mode == Mode::VectorField) {
     const MatrixX3d& V = ls_view_->V;
     const MatrixX3i& F = ls_view_->F;
     xyz.reserve(static_cast<std::size_t>(F.rows()) * 9);
@@ -125,13 +125,13 @@ void App::ls_upload() {
 }
 
 bool App::ls_shown() const {
-  return vf_.level_set && ls_view_ && ui_.mode == Mode::VectorField;
+  return vf_.level_set && ls_view_ && doc_.mode == Mode::VectorField;
 }
 
 void App::ls_draw_panel() {
   ImGui::Separator();
   bool on = vf_.level_set;
-  ImGui::BeginDisabled(!scene_.mesh);
+  ImGui::BeginDisabled(!doc_.mesh);
   if (ImGui::Checkbox("Volume (level set)", &on)) ls_set_enabled(on);
   vf_.ls_toggle_center[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
   vf_.ls_toggle_center[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
@@ -156,8 +156,8 @@ void App::ls_draw_panel() {
                 ls_view_->volume0 != 0 ? 100.0 * (ls_view_->volume - ls_view_->volume0) / std::abs(ls_view_->volume0) : 0.0);
     ImGui::Text("%d steps, %d CFL sub-steps; last %.2f s", ls_view_->steps, ls_view_->cfl_steps, ls_last_seconds_);
     if (!ls_pending_.steps.empty()) ImGui::Text("%d steps waiting for the worker", int(ls_pending_.steps.size()));
-    if (ImGui::Button("Export surface") && scene_.mesh) {
-      const std::string path = (scene_.mesh->path.empty() ? std::string("levelset") : scene_.mesh->path) + ".levelset.obj";
+    if (ImGui::Button("Export surface") && doc_.mesh) {
+      const std::string path = (doc_.mesh->path.empty() ? std::string("levelset") : doc_.mesh->path) + ".levelset.obj";
       act("Export surface", [&] {
         write_obj(path, make_mesh(ls_view_->V, ls_view_->F), ls_view_->V);
         notify("Wrote the level-set surface to " + path + ".");

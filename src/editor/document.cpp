@@ -1,0 +1,170 @@
+// The editor's document (document.hpp): setters that bump the revision once
+// per change, and the edits History keeps applied to it.
+#include "editor/document.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <tuple>
+
+#include "core/cage.hpp"
+
+namespace cd::editor {
+
+const std::vector<ModeInfo>& modes() {
+  static const std::vector<ModeInfo> m = {
+      {Mode::Ffd, "ffd", "FFD lattice", "1"},
+      {Mode::Mvc, "mvc", "Mean value (MVC)", "2"},
+      {Mode::Harmonic, "harmonic", "Harmonic", "3"},
+      {Mode::Green, "green", "Green", "4"},
+      {Mode::VectorField, "vfield", "Vector field", "5"},
+      {Mode::Qmvc, "qmvc", "Quad mean value (QMVC)", "6"},
+      // Keys 1-6 index this list; the methods below have no key.
+      {Mode::Qgc, "qgc", "Quad Green (QGC)", ""},
+      {Mode::Wachspress, "wachspress", "Wachspress (convex)", ""},
+      {Mode::Biharmonic, "biharmonic", "Biharmonic (Thiery et al.)", ""},
+      {Mode::BiharmonicExact, "biharmonic_exact", "Biharmonic, exact normals", ""},
+  };
+  return m;
+}
+const ModeInfo& mode_info(Mode mode) {
+  for (const auto& m : modes())
+    if (m.mode == mode) return m;
+  return modes()[1];
+}
+
+int ControlState::num_selected() const {
+  return static_cast<int>(std::count(selected.begin(), selected.end(), char(1)));
+}
+
+namespace {
+
+std::vector<std::pair<int, int>> triangle_cage_edges(const MatrixX3d& V, const MatrixX3i& F) {
+  std::vector<std::tuple<int, int, int>> e;  // (a, b, face)
+  e.reserve(static_cast<size_t>(F.rows()) * 3);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a > b) std::swap(a, b);
+      e.emplace_back(a, b, f);
+    }
+  std::sort(e.begin(), e.end());
+  auto normal = [&](int f) {
+    const Eigen::Vector3d p0 = V.row(F(f, 0)), p1 = V.row(F(f, 1)), p2 = V.row(F(f, 2));
+    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+    const double l = n.norm();
+    return l > 0 ? Eigen::Vector3d(n / l) : n;
+  };
+  std::vector<std::pair<int, int>> out;
+  for (size_t i = 0; i < e.size();) {
+    size_t j = i;
+    while (j < e.size() && std::get<0>(e[j]) == std::get<0>(e[i]) && std::get<1>(e[j]) == std::get<1>(e[i])) ++j;
+    const bool flat = (j - i == 2) && normal(std::get<2>(e[i])).dot(normal(std::get<2>(e[i + 1]))) > 1.0 - 1e-9;
+    if (!flat) out.emplace_back(std::get<0>(e[i]), std::get<1>(e[i]));
+    i = j;
+  }
+  return out;
+}
+
+bool same_points(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() && a == b; }
+
+}  // namespace
+
+std::vector<std::pair<int, int>> cage_edges(const Control& cage) {
+  return cage.num_quads() > 0 ? polygon_edges(cage) : triangle_cage_edges(cage.points, cage.faces);
+}
+
+void Document::set_mesh(std::shared_ptr<const Mesh> m, std::string name) {
+  mesh = std::move(m);
+  mesh_name = std::move(name);
+  cage = ControlState{};
+  lattice = ControlState{};
+  vf_strokes.clear();
+  touch();
+}
+
+void Document::set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
+                           std::string source) {
+  ControlState& c = control(w);
+  c.rest = std::move(rest);
+  c.posed = c.rest ? c.rest->points : MatrixX3d();
+  c.edges = std::move(edges);
+  c.selected.assign(c.size(), 0);
+  c.version++;
+  c.source = std::move(source);
+  touch();
+}
+
+bool Document::set_pose(Which w, const MatrixX3d& posed) {
+  ControlState& c = control(w);
+  if (posed.rows() != c.posed.rows() || same_points(posed, c.posed)) return false;
+  c.posed = posed;
+  touch();
+  return true;
+}
+
+std::optional<Edit> Document::pose_edit(Which w, const MatrixX3d& posed, std::string label) {
+  const ControlState& c = control(w);
+  MatrixX3d before = c.posed;
+  if (!set_pose(w, posed)) return std::nullopt;
+  return Edit{w, c.version, std::move(before), c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr};
+}
+
+void Document::set_strokes(std::vector<VfStroke> strokes) {
+  vf_strokes = std::move(strokes);
+  touch();
+}
+
+void Document::set_track(KeyframeTrack t) {
+  track = std::move(t);
+  touch();
+}
+
+namespace {
+template <class T>
+bool set_value(T& field, const T& v, Document& d) {
+  if (field == v) return false;
+  field = v;
+  d.touch();
+  return true;
+}
+}  // namespace
+
+bool Document::set_mode(Mode m) { return set_value(mode, m, *this); }
+bool Document::set_grid(int cells) { return set_value(grid, cells, *this); }
+bool Document::set_basis(int b) { return set_value(basis, b, *this); }
+bool Document::set_lattice_padding(float p) { return set_value(lattice_padding, p, *this); }
+bool Document::set_lattice_dims(const std::array<int, 3>& dims) {
+  if (std::equal(dims.begin(), dims.end(), lattice_dims)) return false;
+  std::copy(dims.begin(), dims.end(), lattice_dims);
+  touch();
+  return true;
+}
+
+bool Document::apply(const Edit& e, bool redo) {
+  switch (e.which) {
+    case Which::Cage:
+    case Which::Lattice:
+    case Which::Parent: {
+      const ControlState& c = control(e.which);
+      const MatrixX3d& p = redo ? e.after : e.before;
+      if (e.version != c.version || p.rows() != c.posed.rows()) return false;
+      if (!set_pose(e.which, p)) touch();  // the edit applied; the state it names is the same
+      return true;
+    }
+    case Which::Keys: {
+      const auto& t = redo ? e.track_after : e.track_before;
+      if (!t) return false;
+      set_track(*t);
+      return true;
+    }
+    case Which::Mesh: {
+      const auto& s = redo ? e.strokes_after : e.strokes_before;
+      if (!s || !mesh || (redo ? e.after : e.before).rows() != mesh->num_vertices()) return false;
+      set_strokes(*s);
+      return true;
+    }
+    default: return false;
+  }
+}
+
+}  // namespace cd::editor

@@ -1,0 +1,98 @@
+#pragma once
+// What the user edits, without GL, GLFW or ImGui: the mesh, the controls
+// (cage, FFD lattice, coarse cage) with their poses, the vector-field strokes,
+// the keyframes, the method and its parameters, and a revision that every
+// change bumps. Views (the mesh drawn, the state file, unsaved-change
+// detection) compare revisions instead of keeping their own flags.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/control.hpp"
+#include "core/keyframes.hpp"
+#include "core/mesh.hpp"
+#include "core/methods/vector_field.hpp"
+#include "editor/control_state.hpp"
+#include "editor/history.hpp"
+
+namespace cd::editor {
+
+enum class Mode { Ffd, Mvc, Harmonic, Green, VectorField, Qmvc, Wachspress, Biharmonic, BiharmonicExact, Qgc };
+struct ModeInfo {
+  Mode mode;
+  const char* method;  // registry name
+  const char* label;
+  const char* key;     // shortcut shown in the panel
+};
+const std::vector<ModeInfo>& modes();
+const ModeInfo& mode_info(Mode m);
+
+// Cage edges to draw: every edge of a polygon cage; of a triangle cage every
+// edge but the diagonals of flat quads (edges whose two triangles are coplanar
+// at rest), so a quad cage reads as quads.
+std::vector<std::pair<int, int>> cage_edges(const Control& cage);
+
+// The document. Its fields are public so the editor's code reads them as
+// plain data; whoever writes one directly calls touch(), and the setters
+// below do it themselves (exactly once per change, never when nothing
+// changed).
+struct Document {
+  std::shared_ptr<const Mesh> mesh;
+  std::string mesh_name;
+  ControlState cage, lattice;
+  ControlState parent;  // the coarse cage above `cage`; invalid: one level
+  // Vector-field strokes, applied in order on top of the control's
+  // deformation (or the rest mesh) as a session replays them.
+  std::vector<VfStroke> vf_strokes;
+  KeyframeTrack track;
+  // the method and its parameters
+  Mode mode = Mode::Mvc;
+  int grid = 64;                   // harmonic grid cells along the longest side
+  int lattice_dims[3] = {4, 4, 4};
+  int basis = 0;                   // 0 bernstein, 1 bspline
+  float lattice_padding = 0.05f;
+
+  std::uint64_t revision() const { return revision_; }
+  void touch() { ++revision_; }
+
+  // Cage, Lattice or Parent; any other Which is a programming error (Cage).
+  ControlState& control(Which w) { return w == Which::Lattice ? lattice : w == Which::Parent ? parent : cage; }
+  const ControlState& control(Which w) const {
+    return w == Which::Lattice ? lattice : w == Which::Parent ? parent : cage;
+  }
+
+  // A new mesh: the controls and strokes of the old one go (versions restart);
+  // the method, parameters and keyframes stay.
+  void set_mesh(std::shared_ptr<const Mesh> m, std::string name);
+  // Control w becomes rest, posed at rest, nothing selected, its version
+  // bumped. edges: the segments drawn (cage_edges or lattice_edges).
+  void set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
+                   std::string source);
+  // Control w's posed points (#C by 3, the control's size). False, and no
+  // change, when they are equal to the current ones or have the wrong size.
+  bool set_pose(Which w, const MatrixX3d& posed);
+  // A pose edit of w from its current points to `posed` (set_pose), as the
+  // Edit History keeps; nullopt when nothing changed.
+  std::optional<Edit> pose_edit(Which w, const MatrixX3d& posed, std::string label);
+  void set_strokes(std::vector<VfStroke> strokes);
+  void set_track(KeyframeTrack t);
+  bool set_mode(Mode m);
+  bool set_grid(int cells);
+  bool set_basis(int b);
+  bool set_lattice_dims(const std::array<int, 3>& dims);
+  bool set_lattice_padding(float padding);
+  // Applies e's before (undo) or after (redo) side: Cage, Lattice and Parent
+  // set the pose, Keys the track, Mesh the strokes. False, and no change, when
+  // the edit no longer fits (another control version, other sizes, another
+  // kind of edit).
+  bool apply(const Edit& e, bool redo);
+
+ private:
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace cd::editor
