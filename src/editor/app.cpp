@@ -174,9 +174,7 @@ void App::install_loaded(LoadedScene& loaded) {
     history_.clear();
     doc_.set_mesh(loaded.mesh, fs::path(loaded.mesh->path).filename().string());
     scene_.origin.o = bounding_box(loaded.mesh->V).center().transpose();
-    scene_.deformed = scene_.origin.local(loaded.mesh->V);
-    update_normals();
-    mesh_topology_dirty_ = mesh_positions_dirty_ = true;
+    mesh_view_.set_positions(doc_.mesh, scene_.origin.local(loaded.mesh->V));
     const Box b = bounding_box(loaded.mesh->V);
     const double radius = 0.5 * b.diagonal();
     camera_.reset(glm::dvec3(b.center().x(), b.center().y(), b.center().z()), radius * 1.15);
@@ -341,7 +339,6 @@ void App::poll_tasks() {
   if (auto r = bind_.poll()) {
     if (r->value) {
       deform_dirty_ = true;
-      mesh_colors_dirty_ = true;
       state_dirty_ = true;
       if (!r->value->outside_note.empty()) notify(r->value->outside_note, true);
       if (!r->value->quad_note.empty()) notify(r->value->quad_note, true);
@@ -363,17 +360,17 @@ void App::update_deformation() {
   const auto t0 = glfwGetTime();
   try {
     MatrixX3d P;
+    MatrixX3f& D = mesh_view_.positions_to_write();
     if (doc_.mode != Mode::VectorField && stack_usable() && deform_mesh(P)) {
-      scene_.deformed = scene_.origin.local(P);
+      D = scene_.origin.local(P);
     } else if (binding_usable()) {
-      deform_bound(bound_control(), scene_.deformed);
+      deform_bound(bound_control(), D);
     } else if (doc_.mode == Mode::VectorField) {
       vf_update_base();  // an undo of a control edit changes the base under the strokes
-      scene_.deformed = scene_.origin.local(scene_.vf_positions.rows() == doc_.mesh->num_vertices()
-                                                ? scene_.vf_positions
-                                                : doc_.mesh->V);
+      D = scene_.origin.local(scene_.vf_positions.rows() == doc_.mesh->num_vertices() ? scene_.vf_positions
+                                                                                      : doc_.mesh->V);
     } else {
-      scene_.deformed = scene_.origin.local(doc_.mesh->V);
+      D = scene_.origin.local(doc_.mesh->V);
     }
     deformed_layered_ = false;
     ++layer_gen_;
@@ -383,28 +380,19 @@ void App::update_deformation() {
         !wf_.playing)
       start_layering();
     const double t1 = glfwGetTime();
-    update_normals();
+    mesh_view_.positions_written(doc_.mesh);
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;
   } catch (const std::exception& e) {
     error(e.what());
   }
   ui_.deform_ms = (glfwGetTime() - t0) * 1000.0;
-  mesh_positions_dirty_ = true;
   state_dirty_ = true;
-}
-
-void App::update_normals() {
-  if (normals_mesh_ != doc_.mesh) {
-    normals_.set_topology(doc_.mesh->F, doc_.mesh->num_vertices());
-    normals_mesh_ = doc_.mesh;
-  }
-  normals_.compute(scene_.deformed, scene_.normals);
 }
 
 void App::start_layering() {
   // the strokes start from the double deformation, as the session replays
   MatrixX3d P;
-  if (!deform_mesh(P)) P = scene_.origin.world(scene_.deformed);
+  if (!deform_mesh(P)) P = scene_.origin.world(mesh_view_.deformed());
   std::vector<VfStroke> strokes = doc_.vf_strokes;
   layer_task_.start(
       [P = std::move(P), strokes = std::move(strokes)](Progress& progress) mutable {
@@ -425,64 +413,20 @@ void App::poll_layering() {
   if (r->tag != layer_gen_ || doc_.mode == Mode::VectorField || !doc_.mesh ||
       r->value->rows() != doc_.mesh->num_vertices())
     return;
-  scene_.deformed = scene_.origin.local(*r->value);
-  update_normals();
+  mesh_view_.set_positions(doc_.mesh, scene_.origin.local(*r->value));
   deformed_layered_ = true;
-  mesh_positions_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
 }
 
 void App::upload() {
   vf_update_overlay();
-  if (mesh_topology_dirty_ && doc_.mesh) {
-    renderer_->set_mesh_topology(doc_.mesh->F);
-    ++upload_count_;
-    mesh_topology_dirty_ = false;
-    mesh_positions_dirty_ = true;
-    mesh_colors_dirty_ = true;  // a new vertex count starts grey
-  }
-  if (mesh_positions_dirty_ && doc_.mesh) {
-    renderer_->set_mesh_positions(scene_.deformed, scene_.normals);
-    ++upload_count_;
-    mesh_positions_dirty_ = false;
-    ov_.points_dirty = true;
-  }
-  if (mesh_colors_dirty_ && ui_.weight_view && doc_.mesh) {
-    mesh_colors_dirty_ = false;
-    const int n = doc_.mesh->num_vertices();
-    std::vector<float> w(n, 0.0f);
-    const ControlState& c = bound_control();
-    if (binding_usable()) {
-      const Binding& b = *bind_.binding();
-      std::vector<int> sel;
-      for (int i = 0; i < c.size(); ++i)
-        if (c.selected[i]) sel.push_back(i);
-      if (b.dense.size() > 0) {
-        for (int v = 0; v < n; ++v)
-          for (int s : sel) w[v] += b.dense(v, s);
-      } else if (b.sparse.nonZeros() > 0) {
-        std::vector<char> is_sel(c.size(), 0);
-        for (int s : sel) is_sel[s] = 1;
-        for (int r = 0; r < b.sparse.outerSize(); ++r)
-          for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(b.sparse, r); it; ++it)
-            if (is_sel[it.col()]) w[r] += it.value();
-      }
-    }
-    float lo = 0, hi = 0;
-    for (float x : w) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    weight_min_ = lo;
-    weight_max_ = hi;
-    std::vector<float> rgb(static_cast<size_t>(n) * 3);
-    for (int v = 0; v < n; ++v) {
-      const glm::vec3 col = diverging_color(w[v], lo, hi);
-      rgb[3 * v] = col.r;
-      rgb[3 * v + 1] = col.g;
-      rgb[3 * v + 2] = col.b;
-    }
-    renderer_->set_mesh_colors(rgb);
-    ++upload_count_;
+  if (doc_.mesh) {
+    const MeshView::Weights w{ui_.weight_view, binding_usable() ? bind_.binding().get() : nullptr, bind_.serial(),
+                              &bound_control()};
+    const int sent = mesh_view_.upload(*renderer_, doc_.mesh, w);
+    upload_count_ += sent;
+    if (sent) state_dirty_ = true;
+    if (mesh_view_.positions_sent()) ov_.points_dirty = true;
   }
   const ControlState* c = (doc_.mode == Mode::VectorField) ? nullptr : &active();
   if (control_topology_dirty_) {

@@ -1,6 +1,7 @@
 #pragma once
-// The editor application: the model (Scene), the UI state (one struct, in the
-// polyscope style), the undo history, the workers, and the frame loop pieces.
+// The editor application: the document (document.hpp), what is drawn from it
+// (Scene, MeshView), the UI state (one struct, in the polyscope style), the
+// undo history, the workers, and the frame loop pieces.
 // Everything here runs on the UI thread except the Task functions.
 #include "editor/gl.hpp"  // before GLFW
 #include <GLFW/glfw3.h>
@@ -32,7 +33,7 @@
 #include "editor/file_browser.hpp"
 #include "editor/gizmo.hpp"
 #include "editor/history.hpp"
-#include "editor/mesh_normals.hpp"
+#include "editor/mesh_view.hpp"
 #include "editor/modal_transform.hpp"
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
@@ -47,7 +48,6 @@ namespace cd::editor {
 // normals, the vector-field base and positions); the document is Document.
 struct Scene {
   RenderOrigin origin;          // what the drawing is relative to (the rest mesh's box centre)
-  MatrixX3f deformed, normals;  // #V by 3, what is drawn: deformed is relative to origin
   // vf_positions = Document::vf_strokes applied in order to vf_base, the
   // deformation by the control under them (or the rest mesh).
   MatrixX3d vf_base;          // #V by 3; empty until the mode is first used
@@ -320,7 +320,8 @@ class App {
   Gizmo gizmo_;
   FileBrowser browser_;
   Document doc_;  // what the user edits
-  Scene scene_;   // what is drawn from it
+  Scene scene_;   // what is derived from it
+  MeshView mesh_view_;  // the mesh as drawn: positions, normals, colours, GPU buffers
   UiState ui_;
   VfUi vf_;
   bool overlay_dirty_ = false;
@@ -343,7 +344,7 @@ class App {
   // (modes 1-4), off the UI thread; tag = layer_gen_ when started.
   Task<MatrixX3d> layer_task_;
   std::uint64_t layer_gen_ = 0;
-  bool deformed_layered_ = false;  // scene_.deformed includes the strokes
+  bool deformed_layered_ = false;  // mesh_view_.deformed() includes the strokes
   // Blender's G/R/S (modal_input.cpp)
   bool modal_begin(int glfw_key);     // false when nothing is selected
   bool modal_key(const KeyEvent& k);  // true while a modal transform takes the keys
@@ -355,9 +356,6 @@ class App {
   ModalTransform modal_;
   bool modal_dirty_ = false;
   void start_layering();
-  void update_normals();  // scene_.normals from scene_.deformed
-  VertexNormals normals_;
-  std::shared_ptr<const Mesh> normals_mesh_;  // the mesh normals_ has the topology of
   void poll_layering();
   Task<LoadedScene> loader_;
   std::string loader_label_;
@@ -370,7 +368,6 @@ class App {
   std::vector<std::string> drops_;
 
   // dirty flags: CPU -> GPU
-  bool mesh_topology_dirty_ = false, mesh_positions_dirty_ = false, mesh_colors_dirty_ = false;
   bool control_topology_dirty_ = false, control_positions_dirty_ = false, control_colors_dirty_ = false;
   bool deform_dirty_ = false, state_dirty_ = true;
 
@@ -397,7 +394,6 @@ class App {
   int redraw_frames_ = 0;                       // frames still to draw after a change without input
   long idle_waits_ = 0, busy_frames_ = 0;       // frames that slept on events / ran back to back
   double last_activity_ = 0.0, last_frame_start_ = 0.0;
-  float weight_min_ = 0.0f, weight_max_ = 0.0f;
   std::string shader_dir_;
   std::string last_save_folder_;
   bool is_default_scene_ = false;

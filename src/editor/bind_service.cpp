@@ -38,6 +38,7 @@ std::optional<TaskResult<Binding>> BindService::poll() {
   if (!r) return r;
   if (r->value) {
     binding_ = recycled_when_released(r->value);
+    ++serial_;
     ++completed_;
     key_ = asked_;
     seconds_ = r->seconds;
@@ -49,12 +50,14 @@ std::optional<TaskResult<Binding>> BindService::poll() {
 
 void BindService::adopt(std::shared_ptr<const Binding> b, Which which, std::uint64_t version) {
   binding_ = std::move(b);
+  ++serial_;
   key_.which = which;
   key_.version = version;
 }
 
 void BindService::forget() {
   binding_ = nullptr;
+  ++serial_;
   key_ = BindKey{};
   seconds_ = 0.0;
 }

@@ -51,6 +51,8 @@ class BindService {
   int grid() const { return key_.grid; }              // harmonic: binding()'s grid; 0: another method
   double seconds() const { return seconds_; }         // how long binding()'s bind took
   int completed() const { return completed_; }        // binds that succeeded so far
+  // Bumps whenever binding() is replaced (even by a binding at the same address).
+  std::uint64_t serial() const { return serial_; }
   const std::string& method() const { return method_; }  // the method last started
   const std::string& last_error() const { return error_; }  // the last bind's failure; empty: none since start
 
@@ -68,6 +70,7 @@ class BindService {
   BindKey key_;
   double seconds_ = 0.0;
   int completed_ = 0;
+  std::uint64_t serial_ = 0;
 };
 
 }  // namespace cd::editor

@@ -52,7 +52,6 @@ glm::dvec3 App::selection_centre() const {
 
 void App::selection_changed() {
   control_colors_dirty_ = true;
-  mesh_colors_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -177,6 +176,26 @@ void App::redo() {
   notify("Nothing to redo.");
 }
 
+// What unsaved-change detection compares from frame to frame (project.cpp).
+App::DocSnapshot App::take_snapshot() const {
+  DocSnapshot s;
+  s.mesh = doc_.mesh.get();
+  s.cage_version = doc_.cage.version;
+  s.lattice_version = doc_.lattice.version;
+  s.cage_posed = doc_.cage.posed;
+  s.lattice_posed = doc_.lattice.posed;
+  s.mode = doc_.mode;
+  s.grid = doc_.grid;
+  s.basis = doc_.basis;
+  s.keys = int(doc_.track.keys().size());
+  s.undo = history_.undo_size();
+  s.redo = history_.redo_size();
+  s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
+  s.track_edits = track_edits_;
+  for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
+  return s;
+}
+
 void App::frame_selection(bool all) {
   MatrixX3d pts;
   const auto& c = active();
@@ -186,7 +205,7 @@ void App::frame_selection(bool all) {
     for (int i = 0; i < c.size(); ++i)
       if (c.selected[i]) pts.row(k++) = c.posed.row(i);
   } else if (doc_.mesh) {
-    pts = scene_.origin.world(scene_.deformed);
+    pts = scene_.origin.world(mesh_view_.deformed());
     if (has_editable_control()) {
       MatrixX3d both(pts.rows() + c.size(), 3);
       both << pts, c.posed;
@@ -215,7 +234,7 @@ void App::export_obj(const std::string& path) {
   } else if (doc_.mode == Mode::VectorField && scene_.vf_positions.rows() == doc_.mesh->num_vertices()) {
     P = scene_.vf_positions;
   } else {
-    P = scene_.origin.world(scene_.deformed);
+    P = scene_.origin.world(mesh_view_.deformed());
     layered = doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && !deformed_layered_;
     if (layered) apply_strokes(P, doc_.vf_strokes);
   }

@@ -80,7 +80,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_HOME: frame_selection(true); break;
       case GLFW_KEY_A: select_all(!alt); break;
       case GLFW_KEY_Z: ui_.wireframe = !ui_.wireframe; break;
-      case GLFW_KEY_V: ui_.weight_view = !ui_.weight_view; mesh_colors_dirty_ = true; break;
+      case GLFW_KEY_V: ui_.weight_view = !ui_.weight_view; break;
       case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {

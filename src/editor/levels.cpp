@@ -168,7 +168,7 @@ bool App::levels_shortcut(const KeyEvent& k) {
   set_local_active(-1);
   if (coarse != lv_.parent_active) {
     lv_.parent_active = coarse;
-    control_topology_dirty_ = mesh_colors_dirty_ = true;
+    control_topology_dirty_ = true;
     lv_.ghost_dirty = true;
     state_dirty_ = true;
   }
@@ -202,7 +202,7 @@ void App::levels_draw_panel() {
   ImGui::SameLine();
   ImGui::TextDisabled("PgDn");
   if (was != parent_editing()) {
-    control_topology_dirty_ = mesh_colors_dirty_ = true;
+    control_topology_dirty_ = true;
     lv_.ghost_dirty = true;
     state_dirty_ = true;
   }

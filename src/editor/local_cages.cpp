@@ -189,7 +189,7 @@ void App::set_local_active(int i) {
   if (i == lc_.active) return;
   lc_.active = i;
   if (i >= 0) lv_.parent_active = false;
-  control_topology_dirty_ = mesh_colors_dirty_ = true;
+  control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = true;
   state_dirty_ = true;
 }
@@ -223,7 +223,7 @@ void App::remove_local_cage(int i) {
   lc_.cages.erase(lc_.cages.begin() + i);
   doc_.touch();
   lc_.active = -1;
-  control_topology_dirty_ = mesh_colors_dirty_ = deform_dirty_ = true;
+  control_topology_dirty_ = deform_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
 }
 

@@ -69,10 +69,10 @@ void App::outside_upload() {
   if (!renderer_ || !ov_.points_dirty) return;
   ov_.points_dirty = false;
   std::vector<float> xyz;
-  if (ov_.known && ov_.show && doc_.mesh && scene_.deformed.rows() == doc_.mesh->num_vertices()) {
+  if (ov_.known && ov_.show && doc_.mesh && mesh_view_.deformed().rows() == doc_.mesh->num_vertices()) {
     xyz.reserve(ov_.rows.size() * 3);
     for (int v : ov_.rows)  // the drawn positions, relative to the render origin already
-      for (int k = 0; k < 3; ++k) xyz.push_back(scene_.deformed(v, k));
+      for (int k = 0; k < 3; ++k) xyz.push_back(mesh_view_.deformed()(v, k));
   }
   renderer_->set_marker_points(xyz);
   ++upload_count_;

@@ -357,25 +357,6 @@ void App::draw_replace_prompt() {
   ImGui::EndPopup();
 }
 
-App::DocSnapshot App::take_snapshot() const {
-  DocSnapshot s;
-  s.mesh = doc_.mesh.get();
-  s.cage_version = doc_.cage.version;
-  s.lattice_version = doc_.lattice.version;
-  s.cage_posed = doc_.cage.posed;
-  s.lattice_posed = doc_.lattice.posed;
-  s.mode = doc_.mode;
-  s.grid = doc_.grid;
-  s.basis = doc_.basis;
-  s.keys = int(doc_.track.keys().size());
-  s.undo = history_.undo_size();
-  s.redo = history_.redo_size();
-  s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
-  s.track_edits = track_edits_;
-  for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
-  return s;
-}
-
 void App::update_title() {
   std::string name = wf_.session_path.empty() ? (doc_.mesh ? "untitled (" + doc_.mesh_name + ")" : "untitled")
                                               : fs::path(wf_.session_path).filename().string();

@@ -62,6 +62,8 @@ void App::write_state_file() {
   j["view_projection"] = m;  // column-major
   j["mode"] = mode_info(doc_.mode).method;
   j["revision"] = doc_.revision();
+  j["weight_view"] = ui_.weight_view;
+  j["weight_range"] = {mesh_view_.weight_min(), mesh_view_.weight_max()};  // of the colours last sent
   j["bound"] = binding_usable();
   j["binding_method"] = bind_.binding() ? bind_.binding()->method : "";
   j["binding_grid"] = bind_.binding() ? bind_.grid() : 0;
@@ -129,7 +131,7 @@ void App::write_state_file() {
     // snapshot with it follows the release)
     if (ui_.drag == UiState::Drag::None && !modal_.active()) {
       // world positions: the drawn ones plus the render origin, in double
-      const MatrixX3d w = scene_.origin.world(scene_.deformed);
+      const MatrixX3d w = scene_.origin.world(mesh_view_.deformed());
       j["deformed"] = std::vector<double>(w.data(), w.data() + w.size());
     }
   }

@@ -10,17 +10,10 @@
 #include "core/errors.hpp"
 #include "editor/app.hpp"
 #include "editor/colormap.hpp"
+#include "editor/panels.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
-
-namespace {
-void help_marker(const char* text) {
-  ImGui::SameLine();
-  ImGui::TextDisabled("(?)");
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
-}
-}  // namespace
 
 void App::draw_ui() {
   draw_menu();
@@ -107,7 +100,7 @@ void App::draw_menu() {
     ImGui::Separator();
     ImGui::MenuItem("Flat shading", nullptr, &ui_.flat);
     ImGui::MenuItem("Wireframe overlay", "Z", &ui_.wireframe);
-    if (ImGui::MenuItem("Weight view", "V", &ui_.weight_view)) mesh_colors_dirty_ = true;
+    ImGui::MenuItem("Weight view", "V", &ui_.weight_view);
     ImGui::MenuItem("Show mesh", nullptr, &ui_.show_mesh);
     ImGui::MenuItem("Show cage / lattice", nullptr, &ui_.show_control);
     if (ImGui::MenuItem("Vertices outside the cage", nullptr, &ov_.show)) ov_.points_dirty = true;
@@ -151,77 +144,17 @@ void App::draw_side_panel() {
   levels_draw_panel();
 
   // ---- parameters of the mode
-  if (doc_.mode == Mode::Ffd) {
-    ImGui::TextDisabled("LATTICE");
-    int dims[3] = {doc_.lattice_dims[0], doc_.lattice_dims[1], doc_.lattice_dims[2]};
-    ImGui::SetNextItemWidth(-1);
-    ImGui::SliderInt3("##dims", dims, 1, 12, "%d cells");
-    if (ImGui::IsItemDeactivatedAfterEdit() || (!ImGui::IsItemActive() && (dims[0] != doc_.lattice_dims[0] ||
-                                                                           dims[1] != doc_.lattice_dims[1] ||
-                                                                           dims[2] != doc_.lattice_dims[2]))) {
-      doc_.set_lattice_dims({dims[0], dims[1], dims[2]});
-      act("Lattice", [&] {
-        make_lattice(false);
-        if (ui_.auto_bind) request_bind();
-      });
-    } else {
-      doc_.set_lattice_dims({dims[0], dims[1], dims[2]});
-    }
-    const char* bases[] = {"Bernstein (Sederberg-Parry)", "Cubic B-spline"};
-    ImGui::SetNextItemWidth(-1);
-    int basis = doc_.basis;
-    if (ImGui::Combo("##basis", &basis, bases, 2)) {
-      doc_.set_basis(basis);
-      if (ui_.auto_bind) request_bind();
-    }
-    ImGui::SetNextItemWidth(-70);
-    float padding = doc_.lattice_padding;
-    if (ImGui::SliderFloat("padding", &padding, 0.0f, 0.3f, "%.2f")) doc_.set_lattice_padding(padding);
-    if (ImGui::IsItemDeactivatedAfterEdit()) act("Lattice", [&] {
-        make_lattice(false);
-        if (ui_.auto_bind) request_bind();
-      });
-  } else if (doc_.mode == Mode::Harmonic) {
-    ImGui::TextDisabled("HARMONIC");
-    ImGui::SetNextItemWidth(-70);
-    int grid = doc_.grid;
-    if (ImGui::SliderInt("grid", &grid, 16, 256, "%d cells")) doc_.set_grid(grid);
-    // asked of the slider itself, before the help marker becomes the last item
-    if (ImGui::IsItemDeactivatedAfterEdit() && ui_.auto_bind) request_bind();
-    const ImVec2 g0 = ImGui::GetItemRectMin(), g1 = ImGui::GetItemRectMax();
-    ui_.grid_field[0] = 0.5f * (g0.x + g1.x);
-    ui_.grid_field[1] = 0.5f * (g0.y + g1.y);
-    help_marker("Cells on the longest side of the cage's box. 64 is quick; 128 and more are smooth but slow.");
-  } else if (doc_.mode == Mode::VectorField) {
+  if (doc_.mode == Mode::VectorField) {
     vf_draw_panel();
-  } else if (doc_.mode == Mode::Mvc || doc_.mode == Mode::Green) {
-    ImGui::TextDisabled(doc_.mode == Mode::Mvc ? "MEAN VALUE COORDINATES" : "GREEN COORDINATES");
-    ImGui::TextWrapped(doc_.mode == Mode::Mvc ? "Closed-form weights; smooth, may be negative in concave parts."
-                                             : "Vertex and face-normal weights; near-conformal, keeps details.");
-  } else if (doc_.mode == Mode::Qmvc) {
-    ImGui::TextDisabled("QUAD MEAN VALUE COORDINATES");
-    ImGui::TextWrapped("Bilinear on each quad as drawn: no diagonal is chosen for you.");
-  } else if (doc_.mode == Mode::Qgc) {
-    ImGui::TextDisabled("QUAD GREEN COORDINATES");
-    ImGui::TextWrapped("Green coordinates on each quad as drawn (bilinear, four normal weights per quad): "
-                       "near-conformal, no diagonal chosen for you.");
-  } else if (doc_.mode == Mode::Wachspress) {
-    ImGui::TextDisabled("WACHSPRESS COORDINATES");
-    ImGui::TextWrapped("Rational, positive weights for convex cages (trilinear on a box); only the "
-                       "cage's corners move the mesh.");
-  } else if (doc_.mode == Mode::Biharmonic || doc_.mode == Mode::BiharmonicExact) {
-    ImGui::TextDisabled("BIHARMONIC COORDINATES");
-    ImGui::TextWrapped(doc_.mode == Mode::Biharmonic
-                           ? "Vertex and face-normal weights with smooth bends (closed form, 2024); rigid motions exact."
-                           : "Biharmonic, with normals moved by the cage's affine fit: affine maps exact.");
-  }
-  if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty()) {
-    const int n = int(doc_.vf_strokes.size());
-    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.4f, 1.0f));
-    ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation (hidden while you drag the gizmo "
-                       "or play; edit %s in mode 5).",
-                       n, n == 1 ? " applies" : "s apply", n == 1 ? "it" : "them");
-    ImGui::PopStyleColor();
+  } else {
+    const Actions actions{[this] { if (ui_.auto_bind) request_bind(); },
+                          [this] {
+                            act("Lattice", [&] {
+                              make_lattice(false);
+                              if (ui_.auto_bind) request_bind();
+                            });
+                          }};
+    draw_method_panel(doc_, ui_, actions);
   }
   if (doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField) {
     if (ImGui::Button("Box cage")) act("Box cage", [&] { make_box_cage_action(); });
@@ -349,7 +282,7 @@ void App::draw_side_panel() {
   if (ImGui::RadioButton("Flat", ui_.flat)) ui_.flat = true;
   ImGui::SameLine();
   ImGui::Checkbox("Wireframe", &ui_.wireframe);
-  if (ImGui::Checkbox("Weight view", &ui_.weight_view)) mesh_colors_dirty_ = true;
+  ImGui::Checkbox("Weight view", &ui_.weight_view);
   help_marker("Colours the mesh by the weight of the selected control points (summed): red positive, blue negative.");
   ImGui::SameLine();
   ImGui::Checkbox("Cage", &ui_.show_control);
@@ -423,7 +356,7 @@ void App::draw_weight_legend() {
   // negative ones by the most negative (diverging_color): the bar shows the
   // same, positives over the top part and negatives under the bottom part,
   // each with its own full ramp, so the bar's colours are the mesh's.
-  const float lo = weight_min_, hi = weight_max_;
+  const float lo = mesh_view_.weight_min(), hi = mesh_view_.weight_max();
   const bool neg = lo < -1e-6f, pos = hi > 1e-6f;
   const float split = neg && pos ? 0.5f : (neg ? 0.0f : 1.0f);  // fraction of the bar above zero
   const int steps = 48;

@@ -105,7 +105,7 @@ bool App::pick_mesh(glm::dvec2 m, glm::dvec3& hit) const {
   // the drawn positions are relative to the render origin: so is the ray
   const Eigen::Vector3d o = to_eigen(r.origin) - scene_.origin.o.transpose(), d = to_eigen(r.dir);
   const auto& F = doc_.mesh->F;
-  const auto& P = scene_.deformed;
+  const auto& P = mesh_view_.deformed();
   double best = std::numeric_limits<double>::infinity();
   for (int f = 0; f < F.rows(); ++f) {  // Moller-Trumbore
     const Eigen::Vector3d a = P.row(F(f, 0)).cast<double>(), b = P.row(F(f, 1)).cast<double>(),

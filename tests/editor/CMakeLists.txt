@@ -16,7 +16,7 @@ if(NOT XVFB_RUN OR NOT XDOTOOL)
 endif()
 
 add_executable(editor_tests editor_tests.cpp project_tests.cpp fixes_tests.cpp quad_tests.cpp levels_tests.cpp
-  locals_tests.cpp outside_tests.cpp gizmo_tests.cpp origin_tests.cpp)
+  locals_tests.cpp outside_tests.cpp gizmo_tests.cpp origin_tests.cpp views_tests.cpp)
 target_include_directories(editor_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json PkgConfig::STB)
@@ -83,3 +83,7 @@ add_test(NAME editor.origin.FarSceneDrawnPickedDraggedExportedAsAtTheOrigin
   COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
           $<TARGET_FILE:editor_tests> --gtest_filter=Origin.FarSceneDrawnPickedDraggedExportedAsAtTheOrigin)
 set_tests_properties(editor.origin.FarSceneDrawnPickedDraggedExportedAsAtTheOrigin PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+add_test(NAME editor.views.WeightViewFollowsTheSelectionRevisionFollowsTheEdits
+  COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
+          $<TARGET_FILE:editor_tests> --gtest_filter=Views.WeightViewFollowsTheSelectionRevisionFollowsTheEdits)
+set_tests_properties(editor.views.WeightViewFollowsTheSelectionRevisionFollowsTheEdits PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -226,19 +226,26 @@ inline json select_and_drag_x(Editor& ed, const json& s0, int i, double px, int 
   return ed.wait_for([&](const json& s) { return s.value("undo_steps", 0) == undo_after; }, 10s, "the edit");
 }
 
-// Ctrl+E, Return (the browser's proposed dir/default_mesh_deformed.obj): the
-// exported vertices, or none when the file did not appear.
-inline cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
-  const fs::path out = dir / "default_mesh_deformed.obj";
+// The export shortcut `keys`, then Return in the browser (its proposed name,
+// out): whether out appeared.
+inline bool export_with(Editor& ed, const fs::path& out, const std::string& keys) {
   fs::remove(out);
-  xdo("key ctrl+e");
+  xdo("key " + keys);
   ed.wait_for([](const json& s) { return s.value("browser_open", false); }, 10s, "the file browser");
   std::this_thread::sleep_for(200ms);
   xdo("key Return");
   for (int k = 0; k < 100 && !fs::exists(out); ++k) std::this_thread::sleep_for(100ms);
-  EXPECT_TRUE(fs::exists(out));
-  if (!fs::exists(out)) return {};
+  EXPECT_TRUE(fs::exists(out)) << out;
+  if (!fs::exists(out)) return false;
   std::this_thread::sleep_for(300ms);
+  return true;
+}
+
+// Ctrl+E, Return (the browser's proposed dir/default_mesh_deformed.obj): the
+// exported vertices, or none when the file did not appear.
+inline cd::MatrixX3d export_through_browser(Editor& ed, const fs::path& dir) {
+  const fs::path out = dir / "default_mesh_deformed.obj";
+  if (!export_with(ed, out, "ctrl+e")) return {};
   return cd::read_mesh(out.string()).V;
 }
 

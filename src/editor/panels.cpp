@@ -1,0 +1,83 @@
+// The panels that are free functions (panels.hpp).
+#include "editor/panels.hpp"
+
+#include <imgui.h>
+
+#include "editor/app.hpp"
+
+namespace cd::editor {
+
+void help_marker(const char* text) {
+  ImGui::SameLine();
+  ImGui::TextDisabled("(?)");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+void draw_method_panel(Document& doc, UiState& ui, const Actions& act) {
+  if (doc.mode == Mode::Ffd) {
+    ImGui::TextDisabled("LATTICE");
+    int dims[3] = {doc.lattice_dims[0], doc.lattice_dims[1], doc.lattice_dims[2]};
+    ImGui::SetNextItemWidth(-1);
+    ImGui::SliderInt3("##dims", dims, 1, 12, "%d cells");
+    if (ImGui::IsItemDeactivatedAfterEdit() || (!ImGui::IsItemActive() && (dims[0] != doc.lattice_dims[0] ||
+                                                                           dims[1] != doc.lattice_dims[1] ||
+                                                                           dims[2] != doc.lattice_dims[2]))) {
+      doc.set_lattice_dims({dims[0], dims[1], dims[2]});
+      act.remake_lattice();
+    } else {
+      doc.set_lattice_dims({dims[0], dims[1], dims[2]});
+    }
+    const char* bases[] = {"Bernstein (Sederberg-Parry)", "Cubic B-spline"};
+    ImGui::SetNextItemWidth(-1);
+    int basis = doc.basis;
+    if (ImGui::Combo("##basis", &basis, bases, 2)) {
+      doc.set_basis(basis);
+      act.rebind();
+    }
+    ImGui::SetNextItemWidth(-70);
+    float padding = doc.lattice_padding;
+    if (ImGui::SliderFloat("padding", &padding, 0.0f, 0.3f, "%.2f")) doc.set_lattice_padding(padding);
+    if (ImGui::IsItemDeactivatedAfterEdit()) act.remake_lattice();
+  } else if (doc.mode == Mode::Harmonic) {
+    ImGui::TextDisabled("HARMONIC");
+    ImGui::SetNextItemWidth(-70);
+    int grid = doc.grid;
+    if (ImGui::SliderInt("grid", &grid, 16, 256, "%d cells")) doc.set_grid(grid);
+    // asked of the slider itself, before the help marker becomes the last item
+    if (ImGui::IsItemDeactivatedAfterEdit()) act.rebind();
+    const ImVec2 g0 = ImGui::GetItemRectMin(), g1 = ImGui::GetItemRectMax();
+    ui.grid_field[0] = 0.5f * (g0.x + g1.x);
+    ui.grid_field[1] = 0.5f * (g0.y + g1.y);
+    help_marker("Cells on the longest side of the cage's box. 64 is quick; 128 and more are smooth but slow.");
+  } else if (doc.mode == Mode::Mvc || doc.mode == Mode::Green) {
+    ImGui::TextDisabled(doc.mode == Mode::Mvc ? "MEAN VALUE COORDINATES" : "GREEN COORDINATES");
+    ImGui::TextWrapped(doc.mode == Mode::Mvc ? "Closed-form weights; smooth, may be negative in concave parts."
+                                             : "Vertex and face-normal weights; near-conformal, keeps details.");
+  } else if (doc.mode == Mode::Qmvc) {
+    ImGui::TextDisabled("QUAD MEAN VALUE COORDINATES");
+    ImGui::TextWrapped("Bilinear on each quad as drawn: no diagonal is chosen for you.");
+  } else if (doc.mode == Mode::Qgc) {
+    ImGui::TextDisabled("QUAD GREEN COORDINATES");
+    ImGui::TextWrapped("Green coordinates on each quad as drawn (bilinear, four normal weights per quad): "
+                       "near-conformal, no diagonal chosen for you.");
+  } else if (doc.mode == Mode::Wachspress) {
+    ImGui::TextDisabled("WACHSPRESS COORDINATES");
+    ImGui::TextWrapped("Rational, positive weights for convex cages (trilinear on a box); only the "
+                       "cage's corners move the mesh.");
+  } else if (doc.mode == Mode::Biharmonic || doc.mode == Mode::BiharmonicExact) {
+    ImGui::TextDisabled("BIHARMONIC COORDINATES");
+    ImGui::TextWrapped(doc.mode == Mode::Biharmonic
+                           ? "Vertex and face-normal weights with smooth bends (closed form, 2024); rigid motions exact."
+                           : "Biharmonic, with normals moved by the cage's affine fit: affine maps exact.");
+  }
+  if (doc.mode != Mode::VectorField && !doc.vf_strokes.empty()) {
+    const int n = int(doc.vf_strokes.size());
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.8f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%d vector-field stroke%s on top of this deformation (hidden while you drag the gizmo "
+                       "or play; edit %s in mode 5).",
+                       n, n == 1 ? " applies" : "s apply", n == 1 ? "it" : "them");
+    ImGui::PopStyleColor();
+  }
+}
+
+}  // namespace cd::editor

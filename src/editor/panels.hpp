@@ -1,0 +1,28 @@
+#pragma once
+// Panels as free functions over the document, the UI state and the actions
+// they may ask for (the polyscope way): they read and set Document through
+// its setters and never reach into App.
+#include <functional>
+
+#include "editor/document.hpp"
+
+namespace cd::editor {
+
+struct UiState;
+
+// What a panel may ask the application to do.
+struct Actions {
+  std::function<void()> rebind;          // bind again, when automatic binding is on
+  std::function<void()> remake_lattice;  // a new rest lattice from the dims and padding (then rebind)
+};
+
+// "(?)" on the current line, text as its tooltip.
+void help_marker(const char* text);
+
+// The method's parameters (FFD: lattice cells, basis, padding; harmonic: the
+// grid, whose slider centre goes to ui.grid_field for tests) or a line on
+// what it does, and a note when vector-field strokes sit on top. Not for the
+// vector-field mode, whose panel is the tool's (vfield.cpp).
+void draw_method_panel(Document& doc, UiState& ui, const Actions& act);
+
+}  // namespace cd::editor
