@@ -296,6 +296,9 @@ class App {
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
   void push_edit(const MatrixX3d& before, std::string label);
   void push_history(Edit e);  // history_.push, and the state file is rewritten
+  // The control e moved (Cage, Lattice, Parent, Local) set to e's before
+  // (after, on redo) points; false when e is stale (another version or size).
+  bool apply_pose_edit(const Edit& e, bool redo);
   void undo();
   void redo();
   void frame_selection(bool all);

@@ -107,11 +107,21 @@ void App::push_history(Edit e) {
   state_dirty_ = true;
 }
 
+bool App::apply_pose_edit(const Edit& e, bool redo) {
+  if (e.which != Which::Local) return doc_.apply(e, redo);
+  ControlState* c = edit_target(e);
+  const MatrixX3d& p = redo ? e.after : e.before;
+  if (!c || c->posed.rows() != p.rows()) return false;
+  c->posed = p;
+  doc_.touch();
+  return true;
+}
+
 void App::undo() {
   while (auto taken = history_.take_undo()) {
     Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
-      doc_.set_track(*e.track_before);
+      doc_.apply(e, false);
       ++track_edits_;
       notify("Undid " + e.label + ".");
       history_.undone(std::move(e));
@@ -131,10 +141,7 @@ void App::undo() {
       history_.undone(std::move(e));
       return;
     }
-    ControlState* c = edit_target(e);
-    if (!c || c->posed.rows() != e.before.rows()) continue;  // stale
-    c->posed = e.before;
-    doc_.touch();
+    if (!apply_pose_edit(e, false)) continue;  // stale
     history_.undone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;
@@ -146,7 +153,7 @@ void App::redo() {
   while (auto taken = history_.take_redo()) {
     Edit e = std::move(*taken);
     if (e.which == Which::Keys) {
-      doc_.set_track(*e.track_after);
+      doc_.apply(e, true);
       ++track_edits_;
       notify("Redid " + e.label + ".");
       history_.redone(std::move(e));
@@ -165,10 +172,7 @@ void App::redo() {
       history_.redone(std::move(e));
       return;
     }
-    ControlState* c = edit_target(e);
-    if (!c || c->posed.rows() != e.after.rows()) continue;  // stale
-    c->posed = e.after;
-    doc_.touch();
+    if (!apply_pose_edit(e, true)) continue;  // stale
     history_.redone(std::move(e));
     control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
     return;

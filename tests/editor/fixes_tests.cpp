@@ -69,6 +69,8 @@ TEST(Fixes, IdleSleeps) {
   const json s1 = ed.wait_for(
       [&](const json& s) { return s["control"]["selected"].size() == s0["control"]["points"].size() / 3; }, 5s,
       "A selects every point");
+  // the frame's log line is written after its state snapshot: give it a moment
+  for (int k = 0; k < 40 && logged_frames(log) <= n1; ++k) std::this_thread::sleep_for(50ms);
   EXPECT_GT(logged_frames(log), n1);
 }
 
