@@ -3,6 +3,7 @@
 
 #include <imgui.h>
 
+#include "core/deformer.hpp"
 #include "editor/app.hpp"
 
 namespace cd::editor {
@@ -11,6 +12,21 @@ void help_marker(const char* text) {
   ImGui::SameLine();
   ImGui::TextDisabled("(?)");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+void draw_method_selector(const Document& doc, const UiState& ui, const Actions& act) {
+  ImGui::TextDisabled("METHOD");
+  for (const auto& m : modes()) {
+    const bool available = m.mode == Mode::VectorField || find_deformer(m.method) != nullptr;
+    ImGui::BeginDisabled(!available);
+    if (ImGui::RadioButton(m.label, doc.mode == m.mode)) act.set_mode(m.mode);
+    ImGui::EndDisabled();
+    ImGui::SameLine(ImGui::GetContentRegionAvail().x - 10.0f * ui.ui_scale);
+    ImGui::TextDisabled("%s", m.key);
+    if (!available && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("not available in this build yet");
+  }
+  ImGui::Spacing();
 }
 
 void draw_method_panel(Document& doc, UiState& ui, const Actions& act) {

@@ -14,10 +14,15 @@ struct UiState;
 struct Actions {
   std::function<void()> rebind;          // bind again, when automatic binding is on
   std::function<void()> remake_lattice;  // a new rest lattice from the dims and padding (then rebind)
+  std::function<void(Mode)> set_mode;    // another method (binds, enters the vector-field mode, ...)
 };
 
 // "(?)" on the current line, text as its tooltip.
 void help_marker(const char* text);
+
+// The methods as radio buttons with their keys; those not in this build are
+// greyed out.
+void draw_method_selector(const Document& doc, const UiState& ui, const Actions& act);
 
 // The method's parameters (FFD: lattice cells, basis, padding; harmonic: the
 // grid, whose slider centre goes to ui.grid_field for tests) or a line on

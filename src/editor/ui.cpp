@@ -128,34 +128,19 @@ void App::draw_side_panel() {
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
   ui_.panel_width = ImGui::GetWindowWidth();
 
-  // ---- mode
-  ImGui::TextDisabled("METHOD");
-  for (const auto& m : modes()) {
-    const bool available = m.mode == Mode::VectorField || find_deformer(m.method) != nullptr;
-    ImGui::BeginDisabled(!available);
-    if (ImGui::RadioButton(m.label, doc_.mode == m.mode)) set_mode(m.mode);
-    ImGui::EndDisabled();
-    ImGui::SameLine(ImGui::GetContentRegionAvail().x - 10.0f * ui_.ui_scale);
-    ImGui::TextDisabled("%s", m.key);
-    if (!available && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-      ImGui::SetTooltip("not available in this build yet");
-  }
-  ImGui::Spacing();
+  const Actions actions{[this] { if (ui_.auto_bind) request_bind(); },
+                        [this] {
+                          act("Lattice", [&] {
+                            make_lattice(false);
+                            if (ui_.auto_bind) request_bind();
+                          });
+                        },
+                        [this](Mode m) { set_mode(m); }};
+  draw_method_selector(doc_, ui_, actions);
   levels_draw_panel();
-
   // ---- parameters of the mode
-  if (doc_.mode == Mode::VectorField) {
-    vf_draw_panel();
-  } else {
-    const Actions actions{[this] { if (ui_.auto_bind) request_bind(); },
-                          [this] {
-                            act("Lattice", [&] {
-                              make_lattice(false);
-                              if (ui_.auto_bind) request_bind();
-                            });
-                          }};
-    draw_method_panel(doc_, ui_, actions);
-  }
+  if (doc_.mode == Mode::VectorField) vf_draw_panel();
+  else draw_method_panel(doc_, ui_, actions);
   if (doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField) {
     if (ImGui::Button("Box cage")) act("Box cage", [&] { make_box_cage_action(); });
     ImGui::SameLine();
