@@ -297,7 +297,10 @@ MatrixX4i mesh_polygons(const Mesh& m, int* split) {
   }
   MatrixX4i P(static_cast<long>(polys.size()), 4);
   for (size_t p = 0; p < polys.size(); ++p) P.row(static_cast<long>(p)) = polys[p].transpose();
-  if (triangulate_polygons(P) != m.F) {  // a mesh made in code (no layout): its triangles
+  const MatrixX3i T = triangulate_polygons(P);
+  // A mesh made in code (no layout, or one that does not match F): its triangles.
+  // (Eigen's == needs equal sizes.)
+  if (T.rows() != m.F.rows() || T != m.F) {
     P.resize(m.F.rows(), 4);
     for (int t = 0; t < m.F.rows(); ++t) P.row(t) << m.F(t, 0), m.F(t, 1), m.F(t, 2), -1;
     n_split = 0;

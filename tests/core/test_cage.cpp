@@ -100,6 +100,20 @@ TEST(Cage, InconsistentAndInwardOrientation) {
   EXPECT_TRUE(has_line(warnings, "inward"));
 }
 
+// A mesh built in code with only V and F set (no source layout) is a cage of
+// its triangles, whatever its layout says: this used to compare matrices of
+// different sizes.
+TEST(Cage, AMeshWithOnlyVerticesAndTrianglesIsACageOfThem) {
+  const Control c = box();
+  Mesh m;
+  m.V = c.points;
+  m.F = c.faces;
+  const Control made = make_cage(m);
+  EXPECT_EQ(made.faces, c.faces);
+  EXPECT_EQ(made.num_quads(), 0);
+  EXPECT_NEAR(signed_volume(made.points, made.faces), signed_volume(c.points, c.faces), 1e-12);
+}
+
 TEST(Cage, DegenerateTrianglesAndDuplicateVertices) {
   Control c = box();
   MatrixX3d V = c.points;
