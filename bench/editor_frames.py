@@ -103,6 +103,12 @@ c0, t0 = cpu(), time.time()
 time.sleep(5.0)
 res["idle_cpu_percent"] = round(100 * (cpu() - c0) / (time.time() - t0), 1)
 res["status"] = s.get("status_bar")
+# a rebind once the editor has settled (Ctrl+B, the same rest control): the
+# bind a user waits for after changing a parameter, without start-up's frames
+done0 = st().get("binds_done", 0)
+xdo("key", "ctrl+b")
+s = wait(lambda s: s.get("binds_done", 0) > done0 and not s.get("bind_running"), 120, "rebound")
+res["rebind_s_state"] = s.get("bind_seconds")
 ed.terminate(); ed.wait()
-if xvfb: xvfb.terminate()
+if xvfb: xvfb.terminate(); xvfb.wait()
 print(json.dumps(res))

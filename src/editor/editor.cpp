@@ -268,7 +268,7 @@ void App::frame() {
   if (animating || !releases.empty()) {
     glfwPollEvents();
   } else {
-    double timeout = tasks ? 0.1 : 1e9;
+    double timeout = tasks ? 0.25 : 1e9;  // progress 4 times a second: each redraw takes the bind's cores
     for (const auto& t : ui_.toasts) timeout = std::min(timeout, std::max(0.0, t.until - now0) + 0.01);
     if (autosaver_ && autosaver_->dirty()) timeout = std::min(timeout, 1.0);
     if (timeout < 1e9) glfwWaitEventsTimeout(timeout);

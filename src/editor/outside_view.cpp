@@ -53,6 +53,9 @@ void App::outside_frame() {
   if (known != ov_.known) ov_.points_dirty = state_dirty_ = true;
   ov_.known = known;
   if (!has || known) return;
+  // After the bind, not beside it: both run at the lowest priority on the
+  // same cores, and the bind is what the user waits for.
+  if (bind_.running()) return;
   if (ov_.task.running() && ov_.job_mesh == mesh && ov_.job_which == which && ov_.job_version == version) return;
   ov_.job_mesh = mesh;
   ov_.job_which = which;
