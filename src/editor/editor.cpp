@@ -248,13 +248,17 @@ int App::run() {
 void App::frame() {
   // Redraw only on change: while the user drags, plays or has just given
   // input, frames run back to back (at most ~60 a second); while a task runs
-  // and nothing else moves, ten a second refresh its progress bar; otherwise
+  // and nothing else moves, four a second refresh its progress bar; otherwise
   // the loop sleeps in glfwWaitEvents until an event or the next deadline
   // (a message that expires, the autosave check).
   const double now0 = glfwGetTime();
   const bool tasks = bind_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
                      sequence_task_.running() || ls_task_.running() || lv_.binder.running() || lv_.checker.running();
-  const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < 0.3 ||
+  // After input ImGui needs a few frames to settle (hover, popups): 0.3 s of
+  // them, or 50 ms (three frames) while a task runs, whose worker gets the
+  // cores only between frames.
+  const double settle = tasks ? 0.05 : 0.3;
+  const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < settle ||
                          !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
   if (redraw_frames_ > 0) --redraw_frames_;
   // releases held back last frame go to ImGui now, before new events
