@@ -1,7 +1,8 @@
 #pragma once
-// Per-vertex sums of per-corner terms, for the kernels that evaluate a cage
-// triangle by triangle in SIMD lanes (MVC, Green): each vertex gathers the
-// terms of the corners that touch it, instead of every triangle scattering
+// The cage as the kernels that evaluate it triangle by triangle in SIMD lanes
+// read it (MVC, Green): coordinates and corners as arrays, the lane count,
+// and per-vertex sums of per-corner terms, in which each vertex gathers the
+// terms of the corners that touch it instead of every triangle scattering
 // into its three vertices (a chain of dependent read-modify-writes).
 #include <vector>
 
@@ -42,6 +43,25 @@ struct CornerIndex {
       total += acc;
     }
     return total;
+  }
+};
+
+// A cage's vertex coordinates as three arrays (cx, cy, cz: #C), its
+// triangles' corners as three arrays (f0, f1, f2: #T), np = #T padded to
+// whole SIMD vectors (padded_triangles), and the corner index for terms
+// stored as three arrays of np.
+struct TriangleLanes {
+  std::vector<double> cx, cy, cz;
+  std::vector<int> f0, f1, f2;
+  CornerIndex corners;
+  int nt = 0, np = 0;
+  TriangleLanes() = default;
+  TriangleLanes(const MatrixX3d& CV, const MatrixX3i& CF)
+      : cx(CV.rows()), cy(CV.rows()), cz(CV.rows()), f0(CF.rows()), f1(CF.rows()), f2(CF.rows()),
+        nt(static_cast<int>(CF.rows())), np(padded_triangles(nt)) {
+    for (Eigen::Index j = 0; j < CV.rows(); ++j) cx[j] = CV(j, 0), cy[j] = CV(j, 1), cz[j] = CV(j, 2);
+    for (int t = 0; t < nt; ++t) f0[t] = CF(t, 0), f1[t] = CF(t, 1), f2[t] = CF(t, 2);
+    corners = CornerIndex(CF, static_cast<int>(CV.rows()), np);
   }
 };
 

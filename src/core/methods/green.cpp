@@ -240,19 +240,12 @@ CD_INLINE double phi_term(double wok, double Nx, double Ny, double Nz, double wx
   return d != 0.0 ? (Nx * wx + Ny * wy + Nz * wz) / (d != 0.0 ? d : 1.0) : 0.0;
 }
 
-// Cage data in structure-of-arrays form for green_point_simd: vertex
-// coordinates (cx, cy, cz: #C), corners (i0, i1, i2: #T), unit normals
-// (nx, ny, nz: np), and the corners touching each vertex (corner terms in
-// three arrays of np). np is #T rounded up to whole SIMD vectors
-// (padded_triangles); the padding lanes hold a
-// fixed triangle away from the point whose results are never read, so no
-// triangle goes through a scalar remainder loop.
-struct CageSoA {
-  std::vector<double> cx, cy, cz;
-  std::vector<int> i0, i1, i2;
+// Cage data in structure-of-arrays form for green_point_simd: the lanes
+// (coordinates, corners, the corner index; TriangleLanes) and the unit
+// normals (nx, ny, nz: np). The padding lanes hold a fixed triangle away from
+// the point whose results are never read.
+struct CageSoA : TriangleLanes {
   std::vector<double> nx, ny, nz;
-  CornerIndex corners;
-  int nt = 0, np = 0;
 };
 
 // Unit normals of the cage's triangles (zero for a degenerate one).
@@ -269,19 +262,10 @@ std::vector<V3> face_normals(const MatrixX3d& CV, const MatrixX3i& CF) {
 
 CageSoA make_soa(const MatrixX3d& CV, const MatrixX3i& CF, const std::vector<V3>& normals) {
   CageSoA c;
-  const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
-  c.nt = nt;
-  c.np = padded_triangles(nt);
-  for (auto* v : {&c.cx, &c.cy, &c.cz}) v->resize(nc);
-  for (int k = 0; k < nc; ++k) c.cx[k] = CV(k, 0), c.cy[k] = CV(k, 1), c.cz[k] = CV(k, 2);
-  for (auto* v : {&c.i0, &c.i1, &c.i2}) v->resize(nt);
+  static_cast<TriangleLanes&>(c) = TriangleLanes(CV, CF);
   const double third = 1.0 / std::sqrt(3.0);  // the padding triangle's normal
   for (auto* v : {&c.nx, &c.ny, &c.nz}) v->assign(c.np, third);
-  for (int j = 0; j < nt; ++j) {
-    c.i0[j] = CF(j, 0), c.i1[j] = CF(j, 1), c.i2[j] = CF(j, 2);
-    c.nx[j] = normals[j][0], c.ny[j] = normals[j][1], c.nz[j] = normals[j][2];
-  }
-  c.corners = CornerIndex(CF, nc, c.np);
+  for (int j = 0; j < c.nt; ++j) c.nx[j] = normals[j][0], c.ny[j] = normals[j][1], c.nz[j] = normals[j][2];
   return c;
 }
 
@@ -316,9 +300,9 @@ double green_point_simd(const V3& eta, const CageSoA& cage, GreenScratch& w, dou
 #pragma omp simd
     for (int i = 0; i < nc; ++i) ox[i] = cx[i] - ex, oy[i] = cy[i] - ey, oz[i] = cz[i] - ez;
   }
-  const int* i0 = cage.i0.data();
-  const int* i1 = cage.i1.data();
-  const int* i2 = cage.i2.data();
+  const int* i0 = cage.f0.data();
+  const int* i1 = cage.f1.data();
+  const int* i2 = cage.f2.data();
   const double *vx = w.vx.data(), *vy = w.vy.data(), *vz = w.vz.data();
   const double *nxa = cage.nx.data(), *nya = cage.ny.data(), *nza = cage.nz.data();
   double *c0 = w.cs.data(), *c1 = c0 + np, *c2 = c1 + np, *redo = w.redo.data();

@@ -117,34 +117,10 @@ inline double atan2_coarse(double y, double x) {
   return y < 0 ? -r : r;
 }
 
-// The cage as the vectorised evaluation reads it: vertex coordinates as
-// three arrays (cx, cy, cz: #C), triangle corners (f0, f1, f2: #T), and the
-// corners that touch each vertex (corner terms in three arrays of np). np is
-// #T rounded up to whole SIMD vectors (padded_triangles): the triangle loop
-// runs over np lanes, the padding lanes made degenerate (skipped, no solid
-// angle).
-struct CageLayout {
-  std::vector<double> cx, cy, cz;
-  std::vector<int> f0, f1, f2;
-  CornerIndex corners;
-  int np = 0;
-  CageLayout(const MatrixX3d& CV, const MatrixX3i& CF);
-};
-
-CageLayout::CageLayout(const MatrixX3d& CV, const MatrixX3i& CF) {
-  const int nc = static_cast<int>(CV.rows()), nt = static_cast<int>(CF.rows());
-  np = padded_triangles(nt);
-  cx.resize(nc), cy.resize(nc), cz.resize(nc);
-  for (int j = 0; j < nc; ++j) cx[j] = CV(j, 0), cy[j] = CV(j, 1), cz[j] = CV(j, 2);
-  f0.resize(nt), f1.resize(nt), f2.resize(nt);
-  for (int t = 0; t < nt; ++t) f0[t] = CF(t, 0), f1[t] = CF(t, 1), f2[t] = CF(t, 2);
-  corners = CornerIndex(CF, nc, np);
-}
-
 // Per-thread scratch for the vectorised evaluation.
 struct Scratch {
   std::vector<double> ux, uy, uz, d, id;      // per cage vertex (id = 1 / d)
-  std::vector<double> wc;                     // per triangle corner, numbered as in CageLayout
+  std::vector<double> wc;                     // per triangle corner, numbered as in TriangleLanes
   std::vector<int> onface;                    // per triangle
   std::vector<double> g;                      // per triangle: the 12 gathered inputs, SoA
   // np: the padded triangle count; the padding lanes are set once to three
@@ -174,7 +150,7 @@ struct Scratch {
 // Ω = 2 atan2(det, 1 + cos θ_0 + cos θ_1 + cos θ_2) (van Oosterom and
 // Strackee 1983): |Σ Ω| / 4π is the winding number, 1 inside and 0 outside.
 // Returns whether x is outside the cage (on the cage counts as inside).
-bool mvc_point_fast(const Eigen::Vector3d& x, const CageLayout& cage, double eps_d, Scratch& s,
+bool mvc_point_fast(const Eigen::Vector3d& x, const TriangleLanes& cage, double eps_d, Scratch& s,
                     double* w) {
   const int nc = static_cast<int>(cage.cx.size()), nt = static_cast<int>(cage.f0.size()), np = cage.np;
   const int *f0 = cage.f0.data(), *f1 = cage.f1.data(), *f2 = cage.f2.data();
@@ -317,7 +293,7 @@ void mvc_rows(const MatrixX3d& X, const MatrixX3d& CV, const MatrixX3i& CF, Prog
   const int n = static_cast<int>(X.rows());
   const int nc = static_cast<int>(CV.rows());
   const int nt = static_cast<int>(CF.rows());
-  const CageLayout cage(CV, CF);
+  const TriangleLanes cage(CV, CF);
   if (outside) outside->assign(n, 0);
   std::atomic<int> done{0};
   constexpr int kChunk = 64;
