@@ -88,11 +88,12 @@ MatrixXdR Binding::weights() const {
 std::vector<float> Binding::weight_sums(const std::vector<int>& cols) const {
   std::vector<float> out(num_vertices, 0.0f);
   std::vector<char> chosen(num_controls, 0);
+  std::vector<int> valid;  // cols within [0, #C), once each
   for (int c : cols)
-    if (c >= 0 && c < num_controls) chosen[c] = 1;
+    if (c >= 0 && c < num_controls && !chosen[c]) chosen[c] = 1, valid.push_back(c);
   if (dense.size() > 0) {
     for (int v = 0; v < num_vertices; ++v)
-      for (int c : cols) out[v] += dense(v, c);
+      for (int c : valid) out[v] += dense(v, c);
   }
   for (int r = 0; r < sparse.outerSize(); ++r)
     for (Eigen::SparseMatrix<float, Eigen::RowMajor>::InnerIterator it(sparse, r); it; ++it)
