@@ -63,7 +63,7 @@ void App::outside_frame() {
   auto m = doc_.mesh;
   auto rest = bound_control().rest;
   ov_.task.start([m, rest](Progress& p) {
-    omp_set_num_threads(1);  // beside the bind, at the lowest priority
+    omp_set_num_threads(1);  // at the lowest priority: the UI and a new bind come first
     return outside_rows(*rest, m->V, p);
   });
 }
