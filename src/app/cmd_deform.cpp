@@ -68,8 +68,12 @@ int run_deform(const DeformArgs& a) {
   method->deform(binding, posed, P);
 
   const auto t_write = std::chrono::steady_clock::now();
+  // The weights first: a matrix that cannot be formed stops the command
+  // before any file is written.
+  MatrixXfR W;
+  if (!a.weights_out.empty()) W = binding.weights().cast<float>();
   if (!a.out.empty()) write_obj(a.out, mesh, P);
-  if (!a.weights_out.empty()) write_npy(a.weights_out, binding.weights().cast<float>());
+  if (!a.weights_out.empty()) write_npy(a.weights_out, W);
   const double write_s = seconds_since(t_write);
   if (a.stats) {
     nlohmann::json j;

@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/huge_pages.hpp"
+#include "core/memory_budget.hpp"
 
 namespace cd {
 
@@ -74,6 +75,12 @@ void for_separable_row(const SeparableWeights& s, int v, F&& f) {
 }  // namespace
 
 MatrixXdR Binding::weights() const {
+  // The whole #V by #C matrix in double, and the float copy an export makes:
+  // FFD's per-axis weights of a fine lattice expand far beyond what they take.
+  require_memory(12.0 * num_vertices * num_controls,
+                 "the weight matrix of " + std::to_string(num_vertices) + " vertices and " +
+                     std::to_string(num_controls) + " control points",
+                 "export the weights of a coarser lattice or cage");
   if (dense.size() > 0) return dense.cast<double>();
   MatrixXdR W = MatrixXdR::Zero(num_vertices, num_controls);
   for (int r = 0; r < sparse.outerSize(); ++r)

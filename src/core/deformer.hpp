@@ -72,6 +72,7 @@ struct Binding {
 
   bool is_sparse() const { return dense.size() == 0 && sparse.nonZeros() > 0; }
   // The weight matrix as dense double (#V by #C), for export and tests.
+  // Throws SolverError (require_memory) when it would not fit the budget.
   MatrixXdR weights() const;
   // For each vertex, the sum of its weights over the control points cols
   // (the weight view: how much a selection moves each vertex); #V entries.

@@ -56,6 +56,42 @@ TEST(CliMemory, EveryMethodRefusesABindOverTheBudgetBeforeAllocating) {
   std::filesystem::remove_all(dir);
 }
 
+// FFD keeps its weights per axis, so a fine Bernstein lattice binds in little
+// memory; exporting the whole matrix is checked against the budget instead:
+// refused in one sentence before any file is written, and written with room.
+TEST(CliMemory, ExportingAWeightMatrixOverTheBudgetWritesNothing) {
+  const std::string dir = test::temp_dir("cli_memory_export");
+  const std::string mesh = test::data_path("cow.off"), lattice = dir + "/lattice.obj";
+  auto made = test::run_cli("lattice --mesh " + mesh + " --dims 20x20x20 -o " + lattice, dir);
+  ASSERT_EQ(made.code, 0) << made.err;
+  // The cow's vertices x 9,261 lattice points: 215 MB in double, 108 MB in float.
+  const int nv = test::test_mesh("cow").num_vertices();
+  const std::string out = dir + "/out.obj", npy = dir + "/w.npy", err = dir + "/.e";
+  const std::string cmd = "CAGEDEFORM_MEMORY_LIMIT=100M " + std::string(CAGEDEFORM_BIN) + " deform --mesh " +
+                          mesh + " --cage " + lattice + " --method ffd --weights-out " + npy + " -o " + out +
+                          " >/dev/null 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  const std::string text = test::slurp(err);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << text;
+  EXPECT_NE(text.find("the weight matrix of " + std::to_string(nv) + " vertices and 9261 control points"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("but only 100 MB may be used"), std::string::npos) << text;
+  EXPECT_NE(text.find("coarser lattice"), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(npy));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The same command with a 4x4x4 lattice writes both.
+  made = test::run_cli("lattice --mesh " + mesh + " --dims 4x4x4 -o " + lattice, dir);
+  ASSERT_EQ(made.code, 0) << made.err;
+  auto ok = test::run_cli("deform --mesh " + mesh + " --cage " + lattice + " --method ffd --weights-out " + npy +
+                              " -o " + out,
+                          dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(std::filesystem::exists(npy));
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove_all(dir);
+}
+
 // A bind that will take long says so before it starts (grid, memory, time,
 // how to stop it), and Ctrl+C or SIGTERM stops it: exit 130, one sentence, no output.
 TEST(CliMemory, AFineHarmonicGridIsAnnouncedAndASignalCancelsIt) {
