@@ -165,7 +165,7 @@ struct DenseTerm {
   int cols = 0;
   std::vector<float> x, y, z;
   DenseTerm() = default;
-  DenseTerm(const MatrixXfR& W, const MatrixX3f& C) : cols(static_cast<int>(W.cols())) {
+  DenseTerm(Eigen::Ref<const MatrixXfR> W, const MatrixX3f& C) : cols(static_cast<int>(W.cols())) {
     if (W.size() == 0) return;
     w = W.data();
     x.resize(cols), y.resize(cols), z.resize(cols);
@@ -221,8 +221,8 @@ Eigen::Vector4f separable_row(const SeparableWeights& s, std::ptrdiff_t v, const
 // The per-frame kernel, one pass over the rows: sink(v, W_v dC + Psi_v dN)
 // with W dense or sparse (row-major #V by #C, dC #C by 3) and Psi dense
 // (#V by #T, dN #T by 3) or absent. Run as oneTBB tasks when large.
-void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eigen::RowMajor>& Ws,
-                const SeparableWeights& sep, const MatrixX3f& dC, const MatrixXfR& Psi,
+void apply_rows(int n, Eigen::Ref<const MatrixXfR> Wd, const Eigen::SparseMatrix<float, Eigen::RowMajor>& Ws,
+                const SeparableWeights& sep, const MatrixX3f& dC, Eigen::Ref<const MatrixXfR> Psi,
                 const MatrixX3f& dN, RowSink sink) {
   const DenseTerm wd(Wd, dC);
   const DenseTerm psi(Psi, dN);
@@ -271,11 +271,11 @@ void apply_rows(int n, const MatrixXfR& Wd, const Eigen::SparseMatrix<float, Eig
 
 }  // namespace
 
-void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out) {
+void dense_times_points(Eigen::Ref<const MatrixXfR> W, const MatrixX3f& C, MatrixX3f& out) {
   out.resize(W.rows(), 3);
   RowSink sink;
   sink.f = out.data();
-  apply_rows(static_cast<int>(W.rows()), W, {}, {}, C, {}, {}, sink);
+  apply_rows(static_cast<int>(W.rows()), W, {}, {}, C, MatrixXfR(), {}, sink);
 }
 
 Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions& options,
@@ -286,11 +286,7 @@ Binding Deformer::bind(const Mesh& mesh, const Control& rest, const BindOptions&
   b.num_vertices = mesh.num_vertices();
   b.num_controls = rest.num_points();
   b.rest = rest;
-  // V_rest into storage mapped up front (populate_pages), not faulted in a page at a time
-  // (a same-size assignment keeps the storage).
-  b.rest_vertices.resize(mesh.V.rows(), 3);
-  populate_pages(b.rest_vertices.data(), sizeof(double) * b.rest_vertices.size());
-  b.rest_vertices = mesh.V;
+  b.rest_vertices = mesh.V;  // into huge pages mapped up front (HugeMatrix)
   b.outside_note.clear();
   if (b.outside > 0)
     b.outside_note = std::to_string(b.outside) + (b.outside == 1 ? " vertex lies" : " vertices lie") +

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/control.hpp"
+#include "core/huge_matrix.hpp"
 #include "core/huge_pages.hpp"
 #include "core/mesh.hpp"
 #include "core/progress.hpp"
@@ -54,12 +55,12 @@ struct Binding {
   std::string method;
   int num_vertices = 0;
   int num_controls = 0;
-  MatrixXfR dense;                                // #V by #C, or empty
+  HugeMatrixXfR dense;                            // #V by #C, or empty
   Eigen::SparseMatrix<float, Eigen::RowMajor> sparse;  // #V by #C, or empty
   SeparableWeights separable;                     // W as tensor products (FFD), or empty
-  MatrixXfR psi;                                  // #V by #T (Green), or empty
+  HugeMatrixXfR psi;                              // #V by #T (Green), or empty
   Control rest;                                   // the rest control bound to
-  MatrixX3d rest_vertices;                        // V_rest, #V by 3 (set by Deformer::bind)
+  HugeMatrixX3d rest_vertices;                    // V_rest, #V by 3 (set by Deformer::bind)
   int outside = 0;                                // vertices outside the control's domain
   std::string outside_note;                       // one sentence on them (empty when none)
   std::string quad_note;  // how a method without a quad form treated the cage's quads (or empty)
@@ -133,6 +134,6 @@ const Deformer* find_deformer(std::string_view name);
 // over C and, when large, run as oneTBB tasks the caller helps with (never a
 // barrier that waits for a descheduled thread); the per-frame kernel
 // (memory-bound on W).
-void dense_times_points(const MatrixXfR& W, const MatrixX3f& C, MatrixX3f& out);
+void dense_times_points(Eigen::Ref<const MatrixXfR> W, const MatrixX3f& C, MatrixX3f& out);
 
 }  // namespace cd

@@ -22,21 +22,32 @@ void advise_huge_pages(void* data, std::size_t bytes);
 // supported the pages fault in as they are written.
 void populate_pages(void* data, std::size_t bytes);
 
-// std::allocator whose blocks have their pages populated (populate_pages)
-// before the container first writes them: scratch vectors of a bind that are
-// allocated afresh on every bind.
+// Blocks of at least this many bytes are mapped by huge_alloc as whole,
+// aligned 2 MiB pages.
+inline constexpr std::size_t kHugeAllocMin = std::size_t(256) << 10;
+
+// bytes of storage aligned to 64 bytes, its pages mapped writable before it
+// returns. A block of kHugeAllocMin bytes or more is its own anonymous
+// mapping, rounded up to whole 2 MiB pages and 2 MiB-aligned, advised as
+// huge (MADV_HUGEPAGE) and then populated: zero-filled, and one fault per
+// 2 MiB where the system offers transparent huge pages (on this virtual
+// machine 0.2 us per 4 KiB of storage against 1-12 us for small pages, which
+// the unaligned head and tail of a malloc'd block always are). A smaller
+// block comes from operator new (contents undefined). Throws std::bad_alloc
+// when the memory is not there. Free with huge_free(p, bytes), same bytes.
+void* huge_alloc(std::size_t bytes);
+void huge_free(void* p, std::size_t bytes) noexcept;
+
+// std::allocator over huge_alloc: scratch vectors and per-axis weights of a
+// bind that are allocated afresh on every bind.
 template <class T>
 struct PopulatedAllocator {
   using value_type = T;
   PopulatedAllocator() = default;
   template <class U>
   PopulatedAllocator(const PopulatedAllocator<U>&) {}
-  T* allocate(std::size_t n) {
-    T* p = std::allocator<T>().allocate(n);
-    populate_pages(p, n * sizeof(T));
-    return p;
-  }
-  void deallocate(T* p, std::size_t n) { std::allocator<T>().deallocate(p, n); }
+  T* allocate(std::size_t n) { return static_cast<T*>(huge_alloc(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { huge_free(p, n * sizeof(T)); }
   template <class U>
   bool operator==(const PopulatedAllocator<U>&) const { return true; }
   template <class U>

@@ -4,7 +4,6 @@
 #include <deque>
 #include <mutex>
 
-#include "core/huge_pages.hpp"
 
 namespace cd {
 
@@ -20,16 +19,16 @@ std::mutex& pool_mutex() {
 }
 
 // Newest last.
-std::deque<MatrixXfR>& pool() {
-  static std::deque<MatrixXfR> p;
+std::deque<HugeMatrixXfR>& pool() {
+  static std::deque<HugeMatrixXfR> p;
   return p;
 }
 
-std::size_t bytes_of(const MatrixXfR& m) { return sizeof(float) * static_cast<std::size_t>(m.size()); }
+std::size_t bytes_of(const HugeMatrixXfR& m) { return sizeof(float) * static_cast<std::size_t>(m.size()); }
 
-void keep(MatrixXfR&& m) {
+void keep(HugeMatrixXfR&& m) {
   if (m.size() == 0 || bytes_of(m) > kMaxKeptBytes) return;
-  std::deque<MatrixXfR> dropped;  // freed outside the lock
+  std::deque<HugeMatrixXfR> dropped;  // freed outside the lock
   {
     std::lock_guard<std::mutex> lock(pool_mutex());
     auto& p = pool();
@@ -48,9 +47,9 @@ void keep(MatrixXfR&& m) {
 
 }  // namespace
 
-MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
-  MatrixXfR m;
-  std::deque<MatrixXfR> stale;  // freed outside the lock
+HugeMatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
+  HugeMatrixXfR m;
+  std::deque<HugeMatrixXfR> stale;  // freed outside the lock
   {
     std::lock_guard<std::mutex> lock(pool_mutex());
     auto& p = pool();
@@ -68,7 +67,6 @@ MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols) {
     return m;
   }
   m.resize(rows, cols);
-  populate_pages(m.data(), bytes_of(m));
   return m;
 }
 
@@ -80,7 +78,7 @@ void give_back_weights(Binding&& b) {
 }
 
 void release_weight_storage() {
-  std::deque<MatrixXfR> dropped;
+  std::deque<HugeMatrixXfR> dropped;
   {
     std::lock_guard<std::mutex> lock(pool_mutex());
     dropped.swap(pool());

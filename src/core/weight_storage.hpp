@@ -1,7 +1,7 @@
 #pragma once
 // Storage for the float weight matrices binds write (Binding::dense, psi).
-// A fresh matrix has its pages mapped in one call (core/huge_pages.hpp)
-// before the threads fill it. A matrix given back (the
+// A fresh matrix is whole huge pages mapped before the threads fill it
+// (core/huge_matrix.hpp). A matrix given back (the
 // binding a new one replaced, in the editor) is kept and handed to the next
 // bind that asks for exactly its number of entries: a rebind of the same
 // mesh and cage writes into pages already mapped instead of faulting in
@@ -14,10 +14,10 @@
 namespace cd {
 
 // A rows by cols matrix, uninitialised: a kept one with rows * cols entries
-// if there is one (reshaped, not reallocated), else a new allocation with
-// its pages mapped up front (populate_pages), and then every kept matrix is freed (the shapes changed: a new
-// mesh or cage).
-MatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
+// if there is one (reshaped, not reallocated), else a new allocation mapped
+// up front (huge_alloc), and then every kept matrix is freed (the shapes
+// changed: a new mesh or cage).
+HugeMatrixXfR take_weight_matrix(Eigen::Index rows, Eigen::Index cols);
 
 // Keeps b's dense and psi matrices for later takes (at most two matrices and
 // 2 GiB are kept; older ones are freed). b is left without them.

@@ -1,9 +1,12 @@
 // The weight storage a rebind reuses: what is given back comes back for a
 // matrix of the same number of entries, and a bind into such storage (left
-// full of NaN by the test) writes every entry, equal to a fresh bind.
+// full of NaN by the test) writes every entry, equal to a fresh bind. And
+// the huge-page matrix that storage is: 2 MiB-aligned when big, zero-filled
+// when fresh, with the value semantics of Eigen's own matrices.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "core/deformer.hpp"
@@ -25,7 +28,7 @@ TEST(WeightStorage, GivenBackStorageReturnsForTheSameEntryCountOnly) {
   cd::give_back_weights(std::move(b));
   EXPECT_EQ(b.dense.size(), 0);
   EXPECT_EQ(cd::kept_weight_bytes(), sizeof(float) * 300 * 40);
-  MatrixXfR same = cd::take_weight_matrix(40, 300);  // the same count, reshaped
+  cd::HugeMatrixXfR same = cd::take_weight_matrix(40, 300);  // the same count, reshaped
   EXPECT_EQ(same.data(), kept);
   EXPECT_EQ(same.rows(), 40);
   EXPECT_EQ(cd::kept_weight_bytes(), 0u);
@@ -51,6 +54,48 @@ TEST(WeightStorage, KeepsTheTwoNewestMatrices) {
   EXPECT_EQ(cd::take_weight_matrix(101, 10).data(), data[1]);
   EXPECT_EQ(cd::kept_weight_bytes(), 0u);
   cd::release_weight_storage();
+}
+
+TEST(HugeMatrix, ABigFreshMatrixIsWholeAlignedHugePagesReadingZero) {
+  cd::HugeMatrixXfR m(1000, 300);  // 1.2 MB: over the huge-page threshold
+  ASSERT_GE(m.bytes(), cd::kHugeAllocMin);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(m.data()) % (std::uintptr_t(2) << 20), 0u);
+  int nonzero = 0;
+  for (Eigen::Index i = 0; i < m.size(); ++i) nonzero += m.data()[i] != 0.f;
+  EXPECT_EQ(nonzero, 0);
+  m.setConstant(3.f);  // every byte writable
+  EXPECT_EQ(m(999, 299), 3.f);
+  const cd::HugeMatrixXfR small(10, 10);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % 64, 0u);
+}
+
+TEST(HugeMatrix, CopiesAreDeepMovesHandOverReshapesKeepTheStorage) {
+  MatrixXfR a(400, 250);  // 400 KB: huge
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = static_cast<float>(i % 9973);
+  cd::HugeMatrixXfR m = a;
+  ASSERT_EQ(m.rows(), 400);
+  ASSERT_EQ(m.cols(), 250);
+  EXPECT_TRUE(m == a);
+  cd::HugeMatrixXfR copy = m;
+  EXPECT_NE(copy.data(), m.data());
+  copy(7, 7) = -1.f;
+  EXPECT_EQ(m(7, 7), a(7, 7));
+  const float* storage = m.data();
+  cd::HugeMatrixXfR moved = std::move(m);
+  EXPECT_EQ(moved.data(), storage);
+  EXPECT_EQ(m.size(), 0);
+  moved.resize(250, 400);  // the same count: the same storage, row-major order kept
+  EXPECT_EQ(moved.data(), storage);
+  EXPECT_EQ(moved(1, 0), a.data()[400]);  // flat index 400
+  moved.resize(400, 250);
+  moved = moved.topRows(10) * 2.f;  // shrinking, reading itself
+  ASSERT_EQ(moved.rows(), 10);
+  EXPECT_TRUE(moved == (a.topRows(10) * 2.f));
+  cd::HugeMatrixX3d v;
+  EXPECT_EQ(v.rows(), 0);
+  EXPECT_EQ(v.cols(), 3);
+  v.setZero(5, 3);
+  EXPECT_EQ(v.sum(), 0.0);
 }
 
 TEST(WeightStorage, ABindIntoReusedStorageWritesEveryEntryAsAFreshBind) {

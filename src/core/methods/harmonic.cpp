@@ -281,8 +281,7 @@ HarmonicResult harmonic_coordinates(const MatrixX3d& X, const MatrixX3d& CV, con
 
   // ---- solve, K right-hand sides at a time.
   // Every column of every row is written by its block's interpolation.
-  MatrixXfR dense(nx, nc);
-  populate_pages(dense.data(), sizeof(float) * dense.size());
+  HugeMatrixXfR dense(nx, nc);
   const int nblocks = (nc + K - 1) / K;
   std::vector<harmonic_detail::BlockResult> blocks(nblocks);
   std::atomic<int> iterations_done{0};

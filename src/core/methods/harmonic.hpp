@@ -70,7 +70,7 @@ struct HarmonicOptions {
 struct HarmonicResult {
   Eigen::SparseMatrix<double, Eigen::RowMajor> W;  // #X by #C, pruned, rows sum to 1
                                                    // (empty with float_result)
-  MatrixXfR dense;                                 // with float_result: W in float, or empty
+  HugeMatrixXfR dense;                             // with float_result: W in float, or empty
   Eigen::SparseMatrix<float, Eigen::RowMajor> sparse;  // with float_result: W in float, or empty
   MatrixXfR raw;                 // #X by #C: the interpolated solver weights before pruning
                                  // (only with keep_raw; rows sum to 1 up to the solve)
