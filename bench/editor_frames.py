@@ -5,7 +5,12 @@ gizmo, then the CPU the editor uses while idle. Reads the editor's
 --frame-log (one line a frame: index interval_ms work_ms bind_running
 load_running retiring [wait_ms]) and --state-file.
 
-usage: editor_frames.py BIN MESH CAGE METHOD [--grid N] [--display :N]
+With --make-cage, once the first bind is done the script clicks "Make cage"
+instead: it reports the seconds from the click until the automatic cage is
+bound, to set beside the command line's `cage --stats` seconds plus
+`deform --stats` bind_s.
+
+usage: editor_frames.py BIN MESH CAGE METHOD [--grid N] [--display :N] [--make-cage]
 """
 import json, os, subprocess, sys, time, statistics, argparse
 
@@ -14,6 +19,7 @@ ap.add_argument("bin"); ap.add_argument("mesh"); ap.add_argument("cage"); ap.add
 ap.add_argument("--grid", type=int, default=0)
 ap.add_argument("--display", default=":97")
 ap.add_argument("--moves", type=int, default=60)
+ap.add_argument("--make-cage", action="store_true")
 a = ap.parse_args()
 
 work = f"/tmp/edframes_{os.getpid()}"
@@ -55,6 +61,20 @@ def wait(pred, timeout, what):
 
 s = wait(lambda s: s.get("bound") and not s.get("bind_running"), 600, "bound")
 time.sleep(1.0)
+if a.make_cage:
+    s = wait(lambda s: s.get("auto_cage", {}).get("button", [0, 0])[1] > 0, 30, "the Make cage button")
+    b, (wx, wy) = s["auto_cage"]["button"], s["window_pos"]
+    xdo("mousemove", int(wx + b[0]), int(wy + b[1])); time.sleep(0.3)
+    t0 = time.time()
+    xdo("click", 1)
+    s = wait(lambda s: s.get("bound") and not s.get("bind_running") and not s["auto_cage"]["running"]
+             and s.get("control_source", "").startswith("automatic cage"), 600, "the automatic cage bound")
+    res = {"make_cage_and_bind_s": round(time.time() - t0, 3), "editor_bind_s_state": s.get("bind_seconds"),
+           "method": s.get("method"), "cage": s.get("control_source"), "status": s.get("status_bar")}
+    ed.terminate(); ed.wait()
+    if xvfb: xvfb.terminate(); xvfb.wait()
+    print(json.dumps(res))
+    sys.exit(0)
 fr = frames()
 bind = [f for f in fr if f[3] and not f[4]]
 bind_s = sum(f[1] for f in bind) / 1000.0
