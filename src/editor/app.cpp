@@ -155,7 +155,7 @@ void App::open_pose(const std::string& path) {
   c.posed = V;
   doc_.touch();
   push_edit(before, "Load pose");
-  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  control_positions_dirty_ = state_dirty_ = true;
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
          fs::path(path).filename().string());
   config_.add_recent(path);
@@ -202,7 +202,6 @@ void App::install_loaded(LoadedScene& loaded) {
     ui_.prompt_no_cage = true;
     if (doc_.mode == Mode::Ffd) make_lattice(false);
   }
-  deform_dirty_ = true;
   state_dirty_ = true;
   overlay_dirty_ = true;
   if (doc_.mode == Mode::VectorField) vf_enter();
@@ -215,7 +214,6 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   // edits of the old cage no longer apply
   history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
   control_topology_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -247,7 +245,6 @@ void App::make_lattice(bool keep_pose) {
   L.source = "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
   doc_.touch();
   control_topology_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -261,7 +258,6 @@ void App::set_mode(Mode m) {
   if (m == Mode::Ffd && !doc_.lattice.valid()) make_lattice(false);
   if (m != Mode::Ffd && m != Mode::VectorField && !doc_.cage.valid() && doc_.mesh) ui_.prompt_no_cage = true;
   control_topology_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
   if (ui_.auto_bind) request_bind();
 }
@@ -304,22 +300,14 @@ bool App::binding_usable() const {
 
 template <class Matrix>
 bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
-  Control posed;
-  posed.points = c.posed;
-  posed.faces = c.rest->faces;
-  posed.lattice = c.rest->lattice;
   const Binding& binding = *bind_.binding();
   const Deformer* d = find_deformer(binding.method);
   if (!d) d = find_deformer(bind_.method());
   if (!d) return false;
-  // small products run on this thread alone: waking an OpenMP team
-  // costs more than the work (and competes with a running bind)
-  const double work = double(binding.num_vertices) * binding.num_controls;
-  omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
   if constexpr (std::is_same_v<Matrix, MatrixX3f>)
-    d->deform(binding, posed, scene_.origin.o, out);  // for drawing: relative to the origin
+    deform_pose(*d, binding, c, scene_.origin.o, out);  // for drawing: relative to the origin
   else
-    d->deform(binding, posed, out);
+    deform_pose(*d, binding, c, out);
   return true;
 }
 
@@ -338,7 +326,6 @@ void App::poll_tasks() {
   }
   if (auto r = bind_.poll()) {
     if (r->value) {
-      deform_dirty_ = true;
       state_dirty_ = true;
       if (!r->value->outside_note.empty()) notify(r->value->outside_note, true);
       if (!r->value->quad_note.empty()) notify(r->value->quad_note, true);
@@ -351,12 +338,21 @@ void App::poll_tasks() {
 
 // ------------------------------------------------------------------ deform
 
+DeformKey App::deform_key() const {
+  // the strokes go on top unless the user is dragging the gizmo or playing
+  // (replaying strokes every frame would cost the frame rate)
+  return {doc_.shape_serial(), bind_.serial(), lc_.binding_serial, scene_.vf_positions_serial,
+          ui_.drag != UiState::Drag::Gizmo && !wf_.playing};
+}
+
 void App::update_deformation() {
   levels_frame();
   locals_frame();
   outside_frame();
-  if (!deform_dirty_ || !doc_.mesh) return;
-  deform_dirty_ = false;
+  if (!doc_.mesh) return;
+  const DeformKey key = deform_key();
+  if (!deform_.due(key)) return;
+  deform_.computing(key);
   const auto t0 = glfwGetTime();
   try {
     MatrixX3d P;
@@ -374,11 +370,7 @@ void App::update_deformation() {
     }
     deformed_layered_ = false;
     ++layer_gen_;
-    // the strokes on top, unless the user is dragging the gizmo or playing
-    // (replaying strokes every frame would cost the frame rate)
-    if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && ui_.drag != UiState::Drag::Gizmo &&
-        !wf_.playing)
-      start_layering();
+    if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && key.layering) start_layering();
     const double t1 = glfwGetTime();
     mesh_view_.positions_written(doc_.mesh);
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;

@@ -28,6 +28,7 @@
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
+#include "editor/deform_step.hpp"
 #include "editor/document.hpp"
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
@@ -63,6 +64,7 @@ struct Scene {
     }
   } vf_base_key;
   MatrixX3d vf_positions;     // #V by 3; empty until the mode is first used
+  std::uint64_t vf_positions_serial = 0;  // bumps whenever vf_positions change
   double vf_volume0 = 0.0;    // volume when vector-field editing began
   double vf_volume = 0.0;     // volume now
   double stroke_volume0 = 0.0;
@@ -372,7 +374,9 @@ class App {
 
   // dirty flags: CPU -> GPU
   bool control_topology_dirty_ = false, control_positions_dirty_ = false, control_colors_dirty_ = false;
-  bool deform_dirty_ = false, state_dirty_ = true;
+  bool state_dirty_ = true;
+  DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
+  DeformKey deform_key() const;  // what it depends on now
 
   // what the offscreen scene was last drawn with
   struct SceneKey {

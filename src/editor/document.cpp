@@ -116,27 +116,27 @@ void Document::set_strokes(std::vector<VfStroke> strokes) {
 
 void Document::set_track(KeyframeTrack t) {
   track = std::move(t);
-  touch();
+  touch_settings();
 }
 
 namespace {
+// field = v; false, and no change, when it already is v.
 template <class T>
-bool set_value(T& field, const T& v, Document& d) {
+bool assign(T& field, const T& v) {
   if (field == v) return false;
   field = v;
-  d.touch();
   return true;
 }
 }  // namespace
 
-bool Document::set_mode(Mode m) { return set_value(mode, m, *this); }
-bool Document::set_grid(int cells) { return set_value(grid, cells, *this); }
-bool Document::set_basis(int b) { return set_value(basis, b, *this); }
-bool Document::set_lattice_padding(float p) { return set_value(lattice_padding, p, *this); }
+bool Document::set_mode(Mode m) { return assign(mode, m) && bumped(true); }
+bool Document::set_grid(int cells) { return assign(grid, cells) && bumped(false); }
+bool Document::set_basis(int b) { return assign(basis, b) && bumped(false); }
+bool Document::set_lattice_padding(float p) { return assign(lattice_padding, p) && bumped(false); }
 bool Document::set_lattice_dims(const std::array<int, 3>& dims) {
   if (std::equal(dims.begin(), dims.end(), lattice_dims)) return false;
   std::copy(dims.begin(), dims.end(), lattice_dims);
-  touch();
+  touch_settings();
   return true;
 }
 

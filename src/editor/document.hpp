@@ -57,7 +57,15 @@ struct Document {
   float lattice_padding = 0.05f;
 
   std::uint64_t revision() const { return revision_; }
-  void touch() { ++revision_; }
+  // Bumps with the revision on the changes the deformed mesh is computed
+  // from (the mesh, the controls and their poses, the strokes, the method),
+  // not on keys or bind parameters (those reach the mesh through a pose or a
+  // new binding).
+  std::uint64_t shape_serial() const { return shape_serial_; }
+  void touch() {
+    ++revision_;
+    ++shape_serial_;
+  }
 
   // Cage, Lattice or Parent; any other Which is a programming error (Cage).
   ControlState& control(Which w) { return w == Which::Lattice ? lattice : w == Which::Parent ? parent : cage; }
@@ -92,7 +100,13 @@ struct Document {
   bool apply(const Edit& e, bool redo);
 
  private:
-  std::uint64_t revision_ = 0;
+  void touch_settings() { ++revision_; }  // a change the deformed mesh does not depend on
+  // Bumps the revision (and with shape, the shape serial); true.
+  bool bumped(bool shape) {
+    shape ? touch() : touch_settings();
+    return true;
+  }
+  std::uint64_t revision_ = 0, shape_serial_ = 0;
 };
 
 }  // namespace cd::editor

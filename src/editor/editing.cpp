@@ -92,7 +92,6 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
   }
   doc_.touch();
   control_positions_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -143,7 +142,7 @@ void App::undo() {
     }
     if (!apply_pose_edit(e, false)) continue;  // stale
     history_.undone(std::move(e));
-    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+    control_positions_dirty_ = state_dirty_ = true;
     return;
   }
   notify("Nothing to undo.");
@@ -174,7 +173,7 @@ void App::redo() {
     }
     if (!apply_pose_edit(e, true)) continue;  // stale
     history_.redone(std::move(e));
-    control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+    control_positions_dirty_ = state_dirty_ = true;
     return;
   }
   notify("Nothing to redo.");

@@ -86,7 +86,7 @@ void App::handle_shortcuts() {
         if (ui_.drag == UiState::Drag::Gizmo) {
           active().posed = ui_.drag_before;
           doc_.touch();
-          control_positions_dirty_ = deform_dirty_ = true;
+          control_positions_dirty_ = true;
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
         } else if (bind_.running()) {
@@ -146,7 +146,6 @@ void App::handle_viewport_input() {
         gizmo_.end_drag();
         const char* names[] = {"Move", "Rotate", "Scale"};
         push_edit(ui_.drag_before, names[int(gizmo_.mode)]);
-        deform_dirty_ = true;  // once more without the drag: the strokes go back on top
       } else if (ui_.drag == UiState::Drag::Click || ui_.drag == UiState::Drag::Box) {
         // pick: nearest point within 10 px (closest to the eye on ties); box: all inside
         const bool shift = ui_.click_modifiers & 1, ctrl = ui_.click_modifiers & 2;

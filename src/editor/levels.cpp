@@ -44,7 +44,7 @@ void App::remove_parent_cage() {
     fine.posed -= lv_.applied;
     doc_.touch();
     shift_fine_history(-lv_.applied);
-    control_positions_dirty_ = deform_dirty_ = true;
+    control_positions_dirty_ = true;
   }
   history_.erase_if([](const Edit& e) { return e.which == Which::Parent; });
   const std::uint64_t version = doc_.parent.version + 1;  // never reused: bindings are keyed on it
@@ -138,7 +138,7 @@ void App::levels_frame() {
   doc_.touch();
   shift_fine_history(delta);
   lv_.applied = now;
-  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  control_positions_dirty_ = state_dirty_ = true;
   lv_.ghost_dirty = true;
 }
 

@@ -117,9 +117,10 @@ void App::locals_frame() {
   if (auto r = lc_.binder.poll()) {
     if (r->value) {
       lc_.binding = r->value;
+      ++lc_.binding_serial;
       lc_.bound_key = lc_.bind_key;
       lc_.parent_seen.resize(0, 3);  // follow the coarse pose now
-      deform_dirty_ = state_dirty_ = true;
+      state_dirty_ = true;
       // the fine cage's own notes came with its binding
       const std::string fine = doc_.cage.source + ": ";
       for (const std::string& n : lc_.binding->notes)
@@ -223,7 +224,7 @@ void App::remove_local_cage(int i) {
   lc_.cages.erase(lc_.cages.begin() + i);
   doc_.touch();
   lc_.active = -1;
-  control_topology_dirty_ = deform_dirty_ = true;
+  control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
 }
 
@@ -245,6 +246,7 @@ void App::locals_apply_session(const Session& s) {
   lc_.cages.clear();
   lc_.active = -1;
   lc_.binding.reset();
+  ++lc_.binding_serial;
   lc_.bound_key.clear();
   lc_.bind_key.clear();
   lc_.parent_seen.resize(0, 3);

@@ -34,6 +34,7 @@ struct LocalsUi {
   // the stack's binding and what it was computed for (App::stack_key)
   Task<StackBinding> binder;
   std::shared_ptr<const StackBinding> binding;
+  std::uint64_t binding_serial = 0;  // bumps whenever binding is replaced or dropped
   std::string bound_key, bind_key;
   MatrixX3d parent_seen;  // the coarse pose the local cages last followed
   bool lines_dirty = true;

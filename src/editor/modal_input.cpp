@@ -98,7 +98,7 @@ void App::modal_end(bool confirm) {
     control_positions_dirty_ = true;
   }
   modal_ = ModalTransform{};
-  deform_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
 }
 
 }  // namespace cd::editor

@@ -557,13 +557,14 @@ void App::apply_session(const Session& s) {
   // enter vector-field mode when the binding is there (workflow_frame)
   doc_.vf_strokes = s.strokes;
   scene_.vf_base = scene_.vf_positions = MatrixX3d();
+  ++scene_.vf_positions_serial;
   scene_.vf_base_key = {};
   const Mode first = mode == Mode::VectorField ? (under == Mode::VectorField ? Mode::Mvc : under) : mode;
   if (doc_.mode == Mode::VectorField) doc_.mode = first;  // leave it without recording an under mode
   if (first != doc_.mode) set_mode(first);
   vf_under_ = first == Mode::VectorField ? Mode::Mvc : (mode == Mode::VectorField ? first : under);
   pending_vf_entry_ = mode == Mode::VectorField;
-  control_positions_dirty_ = control_topology_dirty_ = control_colors_dirty_ = deform_dirty_ = true;
+  control_positions_dirty_ = control_topology_dirty_ = control_colors_dirty_ = true;
   doc_.touch();
   if (ui_.auto_bind || pending_vf_entry_) request_bind();
 

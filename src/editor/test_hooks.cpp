@@ -62,6 +62,7 @@ void App::write_state_file() {
   j["view_projection"] = m;  // column-major
   j["mode"] = mode_info(doc_.mode).method;
   j["revision"] = doc_.revision();
+  j["deforms"] = deform_.count();  // deformations of the mesh computed so far
   j["weight_view"] = ui_.weight_view;
   j["weight_range"] = {mesh_view_.weight_min(), mesh_view_.weight_max()};  // of the colours last sent
   j["bound"] = binding_usable();

@@ -135,7 +135,7 @@ void App::set_frame(double f) {
   if (doc_.track.num_points() != c.size()) return;
   c.posed = doc_.track.evaluate(f);
   doc_.touch();
-  control_positions_dirty_ = deform_dirty_ = true;
+  control_positions_dirty_ = true;
   // a pose from the track is not an edit of the document
   (doc_.mode == Mode::Ffd ? saved_.lattice_posed : saved_.cage_posed) = c.posed;
 }
@@ -176,7 +176,6 @@ void App::delete_key_action() {
 
 void App::toggle_playback() {
   wf_.playing = !wf_.playing;
-  if (!wf_.playing) deform_dirty_ = true;  // paused: the strokes go back on top
   if (wf_.playing) {
     if (wf_.frame >= wf_.last_frame) wf_.frame = wf_.first_frame;
     wf_.play_position = wf_.frame;

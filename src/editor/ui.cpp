@@ -86,7 +86,7 @@ void App::draw_menu() {
       c.posed = c.rest->points;
       doc_.touch();
       push_edit(before, "Reset pose");
-      control_positions_dirty_ = deform_dirty_ = true;
+      control_positions_dirty_ = true;
     }
     ImGui::EndMenu();
   }

@@ -34,7 +34,7 @@ void App::vf_enter() {
     vf_.placed = false;
   }
   vf_update_base();
-  deform_dirty_ = overlay_dirty_ = true;
+  overlay_dirty_ = true;
 }
 
 MatrixX3d App::vf_replay(const std::vector<VfStroke>& strokes) const {
@@ -55,7 +55,8 @@ void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positio
     scene_.vf_base_key = {};
   }
   if (nv > 0 && scene_.vf_positions.rows() == nv) scene_.vf_volume = mesh_volume(scene_.vf_positions, doc_.mesh->F);
-  deform_dirty_ = state_dirty_ = true;
+  ++scene_.vf_positions_serial;
+  state_dirty_ = true;
 }
 
 // The base is what the session's replay starts from: the under control's
@@ -191,7 +192,7 @@ bool App::vf_handle_input() {
         ++vf_.steps;
         if (res.moved > 0) {
           scene_.vf_volume = mesh_volume(scene_.vf_positions, doc_.mesh->F);
-          deform_dirty_ = true;
+          ++scene_.vf_positions_serial;
         }
         overlay_dirty_ = true;
       });

@@ -1,5 +1,6 @@
 // The editor's document (src/editor/document.hpp) without GL: every kind of
-// change bumps the revision exactly once and a setter given the current value
+// change bumps the revision exactly once (and the shape serial once when the
+// deformed mesh depends on it) and a setter given the current value
 // changes nothing; edits kept by History and applied back restore the points,
 // strokes and keys they name (compared with copies the test keeps itself);
 // stale edits change nothing; the drawn cage edges are the box's own edges.
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <memory>
@@ -88,11 +90,15 @@ TEST(Document, EachKindOfChangeBumpsTheRevisionOnce) {
       {"lattice dims", [](Document& d) { return d.set_lattice_dims({5, 4, 3}); }},
       {"padding", [](Document& d) { return d.set_lattice_padding(0.2f); }},
   };
+  // what the deformed mesh does not depend on leaves the shape serial alone
+  const std::vector<std::string> settings = {"keys", "grid", "basis", "lattice dims", "padding"};
   for (const auto& [name, change] : changes) {
     Document e = full_document();
-    const std::uint64_t r = e.revision();
+    const std::uint64_t r = e.revision(), s = e.shape_serial();
     EXPECT_TRUE(change(e)) << name;
     EXPECT_EQ(e.revision(), r + 1) << name;
+    const bool setting = std::find(settings.begin(), settings.end(), name) != settings.end();
+    EXPECT_EQ(e.shape_serial(), setting ? s : s + 1) << name;
   }
   // a full document took one bump per setter call (mesh, three controls)
   EXPECT_EQ(d.revision(), 4u);
