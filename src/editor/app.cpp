@@ -152,8 +152,7 @@ void App::open_pose(const std::string& path) {
                        (c.rest->is_lattice() ? "lattice" : "cage") + " has " + std::to_string(c.size()) +
                        "; a pose is the same cage or lattice with its points moved.");
   const MatrixX3d before = c.posed;
-  c.posed = V;
-  doc_.touch();
+  doc_.set_points(c, V);
   push_edit(before, "Load pose");
   control_positions_dirty_ = state_dirty_ = true;
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
@@ -232,18 +231,11 @@ void App::make_lattice(bool keep_pose) {
   const LatticeSpec spec = fit_lattice(doc_.mesh->V, dims, doc_.lattice_padding);
   auto& L = doc_.lattice;
   const bool same = keep_pose && L.valid() && L.rest->lattice && L.rest->lattice->dims == spec.dims;
-  auto rest = std::make_shared<Control>(cd::make_lattice(spec));
-  L.rest = rest;
-  if (!same) {
-    L.posed = rest->points;
-    L.selected.assign(L.size(), 0);
-    // edits of the old lattice no longer apply
-    history_.erase_if([](const Edit& e) { return e.which == Which::Lattice; });
-  }
-  L.edges = lattice_edges(spec);
-  L.version++;
-  L.source = "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
-  doc_.touch();
+  // edits of the old lattice no longer apply
+  if (!same) history_.erase_if([](const Edit& e) { return e.which == Which::Lattice; });
+  doc_.set_control(Which::Lattice, std::make_shared<Control>(cd::make_lattice(spec)), lattice_edges(spec),
+                   "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]),
+                   same);
   control_topology_dirty_ = true;
   state_dirty_ = true;
 }

@@ -438,7 +438,7 @@ class App {
   void draw_timeline();
   void set_frame(double frame);
   void set_key_action();
-  void push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::string label);
+  void push_track_edit(KeyframeTrack after, std::string label);  // the track becomes after, as an undoable edit
   void delete_key_action();
   void toggle_playback();
   void advance_playback();

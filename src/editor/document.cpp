@@ -83,19 +83,31 @@ void Document::set_mesh(std::shared_ptr<const Mesh> m, std::string name) {
 }
 
 void Document::set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
-                           std::string source) {
+                           std::string source, bool keep_pose) {
   ControlState& c = control(w);
+  const bool keep = keep_pose && rest && c.size() == rest->points.rows();
   c.rest = std::move(rest);
-  c.posed = c.rest ? c.rest->points : MatrixX3d();
+  if (!keep) {
+    c.posed = c.rest ? c.rest->points : MatrixX3d();
+    c.selected.assign(c.size(), 0);
+  }
   c.edges = std::move(edges);
-  c.selected.assign(c.size(), 0);
   c.version++;
   c.source = std::move(source);
   touch();
 }
 
-bool Document::set_pose(Which w, const MatrixX3d& posed) {
+void Document::remove_control(Which w) {
   ControlState& c = control(w);
+  const std::uint64_t version = c.version + 1;
+  c = ControlState{};
+  c.version = version;
+  touch();
+}
+
+bool Document::set_pose(Which w, const MatrixX3d& posed) { return set_points(control(w), posed); }
+
+bool Document::set_points(ControlState& c, const MatrixX3d& posed) {
   if (posed.rows() != c.posed.rows() || same_points(posed, c.posed)) return false;
   c.posed = posed;
   touch();
@@ -114,9 +126,21 @@ void Document::set_strokes(std::vector<VfStroke> strokes) {
   touch();
 }
 
+void Document::add_stroke(VfStroke s) {
+  vf_strokes.push_back(std::move(s));
+  touch();
+}
+
 void Document::set_track(KeyframeTrack t) {
   track = std::move(t);
   touch_settings();
+}
+
+bool Document::set_interpolation(Interpolation i) {
+  if (track.interpolation() == i) return false;
+  track.set_interpolation(i);
+  touch_settings();
+  return true;
 }
 
 namespace {

@@ -37,9 +37,8 @@ const ModeInfo& mode_info(Mode m);
 std::vector<std::pair<int, int>> cage_edges(const Control& cage);
 
 // The document. Its fields are public so the editor's code reads them as
-// plain data; whoever writes one directly calls touch(), and the setters
-// below do it themselves (exactly once per change, never when nothing
-// changed).
+// plain data; they are written through the setters below, each of which bumps
+// the revision exactly once per change and never when nothing changed.
 struct Document {
   std::shared_ptr<const Mesh> mesh;
   std::string mesh_name;
@@ -62,10 +61,6 @@ struct Document {
   // not on keys or bind parameters (those reach the mesh through a pose or a
   // new binding).
   std::uint64_t shape_serial() const { return shape_serial_; }
-  void touch() {
-    ++revision_;
-    ++shape_serial_;
-  }
 
   // Cage, Lattice or Parent; any other Which is a programming error (Cage).
   ControlState& control(Which w) { return w == Which::Lattice ? lattice : w == Which::Parent ? parent : cage; }
@@ -78,16 +73,29 @@ struct Document {
   void set_mesh(std::shared_ptr<const Mesh> m, std::string name);
   // Control w becomes rest, posed at rest, nothing selected, its version
   // bumped. edges: the segments drawn (cage_edges or lattice_edges).
+  // keep_pose: the posed points and the selection stay when rest has as many
+  // points as the control had (a rest-shape edit, a refitted lattice).
   void set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
-                   std::string source);
+                   std::string source, bool keep_pose = false);
+  // Control w removed (invalid); its version still bumps, so a binding keyed
+  // on the old one never fits again.
+  void remove_control(Which w);
   // Control w's posed points (#C by 3, the control's size). False, and no
   // change, when they are equal to the current ones or have the wrong size.
   bool set_pose(Which w, const MatrixX3d& posed);
+  // The same for c, one of this document's controls or a local cage kept
+  // beside them (App's LocalsUi), whose poses the mesh depends on too.
+  bool set_points(ControlState& c, const MatrixX3d& posed);
+  // The local cages kept beside the document were added or removed.
+  void local_cages_changed() { touch(); }
   // A pose edit of w from its current points to `posed` (set_pose), as the
   // Edit History keeps; nullopt when nothing changed.
   std::optional<Edit> pose_edit(Which w, const MatrixX3d& posed, std::string label);
   void set_strokes(std::vector<VfStroke> strokes);
+  void add_stroke(VfStroke s);  // after the others
   void set_track(KeyframeTrack t);
+  // The track's interpolation; false, and no change, when it already is i.
+  bool set_interpolation(Interpolation i);
   bool set_mode(Mode m);
   bool set_grid(int cells);
   bool set_basis(int b);
@@ -100,6 +108,10 @@ struct Document {
   bool apply(const Edit& e, bool redo);
 
  private:
+  void touch() {  // a change the deformed mesh depends on
+    ++revision_;
+    ++shape_serial_;
+  }
   void touch_settings() { ++revision_; }  // a change the deformed mesh does not depend on
   // Bumps the revision (and with shape, the shape serial); true.
   bool bumped(bool shape) {

@@ -76,11 +76,12 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
     for (int i : sel) w[i] = 1.0;
   }
   std::vector<int> edited;
+  MatrixX3d P = c.posed;
   for (int i = 0; i < c.size(); ++i) {
     if (w[i] <= 0.0) continue;
     const glm::dvec3 p(base(i, 0), base(i, 1), base(i, 2));
     const glm::dvec3 q = p + w[i] * (T.apply(p, centre) - p);
-    c.posed.row(i) << q.x, q.y, q.z;
+    P.row(i) << q.x, q.y, q.z;
     edited.push_back(i);
   }
   // symmetry: partners across the rest shape's mid-plane get the reflection
@@ -88,9 +89,9 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
     const double tol = 1e-4 * std::max(1e-12, bounding_box(c.rest->points).diagonal());
     const MirrorMap map = find_mirror_pairs(c.rest->points, ui_.mirror_axis,
                                             mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
-    mirror_edit(c.posed, map, edited);
+    mirror_edit(P, map, edited);
   }
-  doc_.touch();
+  doc_.set_points(c, P);
   control_positions_dirty_ = true;
   state_dirty_ = true;
 }
@@ -111,8 +112,7 @@ bool App::apply_pose_edit(const Edit& e, bool redo) {
   ControlState* c = edit_target(e);
   const MatrixX3d& p = redo ? e.after : e.before;
   if (!c || c->posed.rows() != p.rows()) return false;
-  c->posed = p;
-  doc_.touch();
+  doc_.set_points(*c, p);
   return true;
 }
 

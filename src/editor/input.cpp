@@ -84,8 +84,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
-          active().posed = ui_.drag_before;
-          doc_.touch();
+          doc_.set_points(active(), ui_.drag_before);
           control_positions_dirty_ = true;
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;

@@ -24,13 +24,9 @@ void App::set_parent_cage(std::shared_ptr<const Control> cage, std::string sourc
   if (!doc_.cage.valid())
     throw InvalidInput("open or make the fine cage first; the coarse cage moves its vertices.");
   remove_parent_cage();
-  ControlState& P = doc_.parent;
-  P.rest = std::move(cage);
-  P.posed = P.rest->points;
-  P.edges = polygon_edges(*P.rest);
-  P.selected.assign(P.size(), 0);
-  P.source = std::move(source);
-  doc_.touch();
+  auto edges = polygon_edges(*cage);
+  doc_.set_control(Which::Parent, std::move(cage), std::move(edges), std::move(source));
+  const ControlState& P = doc_.parent;
   lv_.ghost_dirty = true;
   state_dirty_ = true;
   notify("Coarse cage " + fs::path(P.source).filename().string() +
@@ -41,16 +37,12 @@ void App::remove_parent_cage() {
   ControlState& fine = doc_.cage;
   // the fine cage goes back to its own pose
   if (doc_.parent.valid() && fine.valid() && lv_.fine_version == fine.version && lv_.applied.rows() == fine.size()) {
-    fine.posed -= lv_.applied;
-    doc_.touch();
+    doc_.set_points(fine, fine.posed - lv_.applied);
     shift_fine_history(-lv_.applied);
     control_positions_dirty_ = true;
   }
   history_.erase_if([](const Edit& e) { return e.which == Which::Parent; });
-  const std::uint64_t version = doc_.parent.version + 1;  // never reused: bindings are keyed on it
-  doc_.parent = ControlState{};
-  doc_.parent.version = version;
-  doc_.touch();
+  doc_.remove_control(Which::Parent);  // its version is never reused: bindings are keyed on it
   lv_.binder.cancel();
   lv_.binding.reset();
   lv_.bind_fine_version = lv_.bind_parent_version = kNone;
@@ -134,8 +126,7 @@ void App::levels_frame() {
   }
   const MatrixX3d now = D.cast<double>();
   const MatrixX3d delta = now - lv_.applied;
-  fine.posed += delta;
-  doc_.touch();
+  doc_.set_points(fine, fine.posed + delta);
   shift_fine_history(delta);
   lv_.applied = now;
   control_positions_dirty_ = state_dirty_ = true;

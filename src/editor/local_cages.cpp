@@ -157,8 +157,7 @@ void App::locals_frame() {
     const MatrixX3d from_coarse = disp.back()[i + 1] - stack.levels.back()[i + 1].own_edit();
     const MatrixX3d delta = from_coarse - c.applied;
     if (delta.cwiseAbs().maxCoeff() == 0.0) continue;
-    c.state.posed += delta;
-    doc_.touch();
+    doc_.set_points(c.state, c.state.posed + delta);
     c.applied = from_coarse;
     shift_local_history(c, delta);
     lc_.lines_dirty = true;
@@ -209,7 +208,7 @@ void App::add_local_cage(const std::string& path) {
   meta.falloff = 0.1;
   meta.rest_points = rest->points;
   lc_.cages.push_back(make_local(rest, std::move(meta), ++lc_.serial));
-  doc_.touch();
+  doc_.local_cages_changed();
   set_local_active(static_cast<int>(lc_.cages.size()) - 1);
   lc_.lines_dirty = true;
   notify("Local cage " + fs::path(path).filename().string() +
@@ -222,7 +221,7 @@ void App::remove_local_cage(int i) {
   const auto stale = [v](const Edit& e) { return e.which == Which::Local && e.version == v; };
   history_.erase_if(stale);
   lc_.cages.erase(lc_.cages.begin() + i);
-  doc_.touch();
+  doc_.local_cages_changed();
   lc_.active = -1;
   control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;

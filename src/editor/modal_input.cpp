@@ -93,8 +93,7 @@ void App::modal_end(bool confirm) {
     show_in_fields(T);
     push_edit(modal_.before, names[int(modal_.kind)]);
   } else {
-    c.posed = modal_.before;
-    doc_.touch();
+    doc_.set_points(c, modal_.before);
     control_positions_dirty_ = true;
   }
   modal_ = ModalTransform{};

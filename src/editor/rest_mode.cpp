@@ -40,9 +40,8 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   ControlState& c = doc_.cage;
   auto rest = std::make_shared<Control>(*c.rest);
   rest->points = points;
-  c.rest = rest;
   const bool followed = lv_.fine_version == c.version;
-  c.version++;
+  doc_.set_control(Which::Cage, rest, c.edges, c.source, true);  // the pose, the selection and the edges stay
   if (followed) lv_.fine_version = c.version;  // the coarse displacement in the drawn points stays
   lv_.rest_edited = true;
   if (binding && binding->num_controls == c.size() && same(binding->rest.points, points)) {
@@ -55,7 +54,6 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, c.version);
   control_positions_dirty_ = state_dirty_ = true;
   lv_.ghost_dirty = true;
-  doc_.touch();
 }
 
 void App::rest_mode_frame() {
@@ -102,11 +100,11 @@ bool App::rest_undo(Edit& e, bool redo) {
   if (redo) {
     if (now) x.binding_before = now;
     set_fine_rest(e.after, x.binding_after);
-    if (x.posed_after.rows() == c.size()) c.posed = x.posed_after;
+    doc_.set_points(c, x.posed_after);
   } else {
     if (now) x.binding_after = now;
     set_fine_rest(e.before, x.binding_before);
-    if (x.posed_before.rows() == c.size()) c.posed = x.posed_before;
+    doc_.set_points(c, x.posed_before);
   }
   lv_.rest_seen = c.posed;
   lv_.rest_pending = false;

@@ -97,9 +97,8 @@ void App::draw_timeline() {
   const char* interp[] = {"Linear", "Catmull-Rom"};
   ImGui::SetNextItemWidth(120 * s);
   if (ImGui::Combo("##interp", &wf_.interpolation, interp, 2)) {
-    doc_.track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
+    doc_.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
     ++track_edits_;
-    doc_.touch();
     set_frame(wf_.frame);
   }
   ImGui::SameLine();
@@ -133,44 +132,43 @@ void App::set_frame(double f) {
   if (doc_.track.empty() || !has_editable_control()) return;
   ControlState& c = bound_control();
   if (doc_.track.num_points() != c.size()) return;
-  c.posed = doc_.track.evaluate(f);
-  doc_.touch();
+  doc_.set_points(c, doc_.track.evaluate(f));
   control_positions_dirty_ = true;
   // a pose from the track is not an edit of the document
   (doc_.mode == Mode::Ffd ? saved_.lattice_posed : saved_.cage_posed) = c.posed;
 }
 
-// Keeps a changed track on the undo history (Ctrl+Z brings the old keys back;
-// the pose on screen stays as it is).
-void App::push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::string label) {
+// The track becomes `after`, as an edit on the undo history (Ctrl+Z brings
+// the old keys back; the pose on screen stays as it is).
+void App::push_track_edit(KeyframeTrack after, std::string label) {
   Edit e;
   e.which = Which::Keys;
   e.version = 0;
   e.label = std::move(label);
-  e.track_before = std::move(before);
-  e.track_after = std::make_shared<const KeyframeTrack>(doc_.track);
+  e.track_before = std::make_shared<const KeyframeTrack>(doc_.track);
+  e.track_after = std::make_shared<const KeyframeTrack>(after);
+  doc_.set_track(std::move(after));
   push_history(std::move(e));
   ++track_edits_;
-  doc_.touch();
   state_dirty_ = true;
 }
 
 void App::set_key_action() {
   if (!has_editable_control()) throw InvalidInput("keys pose a cage or a lattice; open or make one first.");
-  auto before = std::make_shared<const KeyframeTrack>(doc_.track);
-  doc_.track.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
-  doc_.track.set_key(wf_.frame, bound_control().posed);
-  push_track_edit(std::move(before), "the key at frame " + std::to_string(wf_.frame));
+  KeyframeTrack t = doc_.track;
+  t.set_interpolation(wf_.interpolation == 1 ? Interpolation::CatmullRom : Interpolation::Linear);
+  t.set_key(wf_.frame, bound_control().posed);
+  push_track_edit(std::move(t), "the key at frame " + std::to_string(wf_.frame));
   notify("Key set at frame " + std::to_string(wf_.frame) + ".");
 }
 
 void App::delete_key_action() {
-  auto before = std::make_shared<const KeyframeTrack>(doc_.track);
-  if (!doc_.track.remove_key(wf_.frame)) {
+  KeyframeTrack t = doc_.track;
+  if (!t.remove_key(wf_.frame)) {
     notify("There is no key at frame " + std::to_string(wf_.frame) + ".");
     return;
   }
-  push_track_edit(std::move(before), "the deletion of the key at frame " + std::to_string(wf_.frame));
+  push_track_edit(std::move(t), "the deletion of the key at frame " + std::to_string(wf_.frame));
   notify("Key at frame " + std::to_string(wf_.frame) + " deleted.");
 }
 

@@ -83,8 +83,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Reset pose", nullptr, false, has_editable_control())) {
       auto& c = active();
       const MatrixX3d before = c.posed;
-      c.posed = c.rest->points;
-      doc_.touch();
+      doc_.set_points(c, c.rest->points);
       push_edit(before, "Reset pose");
       control_positions_dirty_ = true;
     }

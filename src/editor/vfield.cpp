@@ -145,8 +145,7 @@ bool App::vf_handle_input() {
       vf_.stroking = false;
       if (!vf_.stroke.steps.empty() && !vf_.level_set) {
         auto before = std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes);
-        doc_.vf_strokes.push_back(std::move(vf_.stroke));
-        doc_.touch();
+        doc_.add_stroke(std::move(vf_.stroke));
         auto after = std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes);
         push_history({Which::Mesh, scene_.vf_base_serial, std::move(vf_.before), scene_.vf_positions,
                       "Vector-field stroke", std::move(before), std::move(after), nullptr, nullptr});

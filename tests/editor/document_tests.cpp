@@ -78,6 +78,13 @@ TEST(Document, EachKindOfChangeBumpsTheRevisionOnce) {
       {"pose", [](Document& d) { return d.set_pose(Which::Cage, moved(d.cage.posed, 0.25)); }},
       {"parent pose", [](Document& d) { return d.set_pose(Which::Parent, moved(d.parent.posed, 0.5)); }},
       {"strokes", [](Document& d) { d.set_strokes({stroke(0.1), stroke(0.2)}); return true; }},
+      {"stroke", [](Document& d) { d.add_stroke(stroke(0.3)); return d.vf_strokes.size() == 1; }},
+      {"coarse cage removed", [](Document& d) {
+         const std::uint64_t v = d.parent.version;
+         d.remove_control(Which::Parent);
+         return !d.parent.valid() && d.parent.version == v + 1;
+       }},
+      {"interpolation", [](Document& d) { return d.set_interpolation(cd::Interpolation::CatmullRom); }},
       {"keys", [](Document& d) {
          cd::KeyframeTrack t;
          t.set_key(3, d.cage.posed);
@@ -91,7 +98,7 @@ TEST(Document, EachKindOfChangeBumpsTheRevisionOnce) {
       {"padding", [](Document& d) { return d.set_lattice_padding(0.2f); }},
   };
   // what the deformed mesh does not depend on leaves the shape serial alone
-  const std::vector<std::string> settings = {"keys", "grid", "basis", "lattice dims", "padding"};
+  const std::vector<std::string> settings = {"keys", "interpolation", "grid", "basis", "lattice dims", "padding"};
   for (const auto& [name, change] : changes) {
     Document e = full_document();
     const std::uint64_t r = e.revision(), s = e.shape_serial();
@@ -115,6 +122,11 @@ TEST(Document, SettingTheCurrentValueChangesNothing) {
   EXPECT_FALSE(d.set_lattice_dims({d.lattice_dims[0], d.lattice_dims[1], d.lattice_dims[2]}));
   EXPECT_FALSE(d.set_lattice_padding(d.lattice_padding));
   EXPECT_FALSE(d.pose_edit(Which::Cage, d.cage.posed, "nothing").has_value());
+  EXPECT_FALSE(d.set_interpolation(d.track.interpolation()));
+  cd::editor::ControlState local;  // a local cage kept beside the document
+  local.rest = box(1);
+  local.posed = local.rest->points;
+  EXPECT_FALSE(d.set_points(local, local.posed));
   EXPECT_EQ(d.revision(), r);
   EXPECT_EQ(d.lattice.size(), 4 * 4 * 4);  // 3 cells a side: 4 points a side
 }
@@ -170,6 +182,38 @@ TEST(Document, UndoAndRedoThroughHistoryRestoreWhatTheEditsNamed) {
   EXPECT_EQ(d.track.keys()[0].frame, 7);
   ASSERT_EQ(d.vf_strokes.size(), 1u);
   EXPECT_EQ(d.vf_strokes[0].start.center.x(), 0.4);
+}
+
+TEST(Document, PosesOfLocalCagesAndKeptPosesAreChangesOfTheShape) {
+  Document d = full_document();
+  cd::editor::ControlState local;  // a local cage kept beside the document
+  local.rest = box(1);
+  local.posed = local.rest->points;
+  const std::uint64_t r = d.revision(), s = d.shape_serial();
+  const MatrixX3d p = moved(local.posed, 0.1);
+  EXPECT_TRUE(d.set_points(local, p));
+  EXPECT_EQ(local.posed, p);
+  EXPECT_FALSE(d.set_points(local, MatrixX3d::Zero(local.size() + 1, 3)));  // wrong size
+  EXPECT_EQ(d.revision(), r + 1);
+  EXPECT_EQ(d.shape_serial(), s + 1);
+
+  // a new rest shape of as many points keeps the pose and the selection
+  // when asked to, else it starts at rest with nothing selected
+  const MatrixX3d posed = moved(d.cage.posed, 0.2);
+  ASSERT_TRUE(d.set_pose(Which::Cage, posed));
+  d.cage.selected[3] = 1;
+  auto rest = std::make_shared<Control>(*d.cage.rest);
+  rest->points = moved(rest->points, -0.05);
+  const std::uint64_t v = d.cage.version, r2 = d.revision();
+  d.set_control(Which::Cage, rest, d.cage.edges, d.cage.source, true);
+  EXPECT_EQ(d.cage.posed, posed);
+  EXPECT_EQ(d.cage.selected[3], 1);
+  EXPECT_EQ(d.cage.rest, rest);
+  EXPECT_EQ(d.cage.version, v + 1);
+  EXPECT_EQ(d.revision(), r2 + 1);
+  d.set_control(Which::Cage, box(3), {}, "box 3", true);  // other points: the pose cannot stay
+  EXPECT_EQ(d.cage.posed, box(3)->points);
+  EXPECT_EQ(d.cage.num_selected(), 0);
 }
 
 TEST(Document, EditsOfAReplacedControlDoNotApply) {
