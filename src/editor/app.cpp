@@ -154,7 +154,7 @@ void App::open_pose(const std::string& path) {
   const MatrixX3d before = c.posed;
   doc_.set_points(c, V);
   push_edit(before, "Load pose");
-  control_positions_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
          fs::path(path).filename().string());
   config_.add_recent(path);
@@ -185,7 +185,6 @@ void App::install_loaded(LoadedScene& loaded) {
                        loaded.control_source);
       doc_.set_lattice_dims(loaded.control->lattice->dims);
       doc_.set_mode(Mode::Ffd);
-      control_topology_dirty_ = true;
     } else {
       set_cage(loaded.control, loaded.control_source);
       if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) {
@@ -212,7 +211,6 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   doc_.set_control(Which::Cage, std::move(cage), std::move(edges), std::move(source));
   // edits of the old cage no longer apply
   history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
-  control_topology_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -236,7 +234,6 @@ void App::make_lattice(bool keep_pose) {
   doc_.set_control(Which::Lattice, std::make_shared<Control>(cd::make_lattice(spec)), lattice_edges(spec),
                    "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]),
                    same);
-  control_topology_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -249,7 +246,6 @@ void App::set_mode(Mode m) {
   if (m == Mode::VectorField) vf_enter();
   if (m == Mode::Ffd && !doc_.lattice.valid()) make_lattice(false);
   if (m != Mode::Ffd && m != Mode::VectorField && !doc_.cage.valid() && doc_.mesh) ui_.prompt_no_cage = true;
-  control_topology_dirty_ = true;
   state_dirty_ = true;
   if (ui_.auto_bind) request_bind();
 }
@@ -413,22 +409,17 @@ void App::upload() {
     if (mesh_view_.positions_sent()) ov_.points_dirty = true;
   }
   const ControlState* c = (doc_.mode == Mode::VectorField) ? nullptr : &active();
-  if (control_topology_dirty_) {
-    control_topology_dirty_ = false;
+  const ControlUploads::Parts send = control_uploads_.update(c, doc_.shape_serial());
+  if (send.topology) {
     ++upload_count_;
-    if (c && c->valid()) {
-      renderer_->set_control_topology(c->edges, c->rest->faces);
-      control_positions_dirty_ = control_colors_dirty_ = true;
-    } else {
-      renderer_->clear_control();
-    }
+    if (send.positions) renderer_->set_control_topology(c->edges, c->rest->faces);
+    else renderer_->clear_control();
   }
-  if (control_positions_dirty_ && c && c->valid()) {
+  if (send.positions) {
     renderer_->set_control_positions(scene_.origin.local(c->posed));
     ++upload_count_;
-    control_positions_dirty_ = false;
   }
-  if (control_colors_dirty_ && c && c->valid()) {
+  if (send.colours) {
     std::vector<float> rgba(static_cast<size_t>(c->size()) * 4);
     for (int i = 0; i < c->size(); ++i) {
       const bool s = c->selected[i];
@@ -437,7 +428,6 @@ void App::upload() {
     }
     renderer_->set_control_colors(rgba);
     ++upload_count_;
-    control_colors_dirty_ = false;
   }
   levels_upload();
   locals_upload();

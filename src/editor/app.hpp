@@ -28,6 +28,7 @@
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
+#include "editor/control_uploads.hpp"
 #include "editor/deform_step.hpp"
 #include "editor/document.hpp"
 #include "editor/editor.hpp"
@@ -372,8 +373,7 @@ class App {
   std::vector<DeferredRelease> deferred_releases_;
   std::vector<std::string> drops_;
 
-  // dirty flags: CPU -> GPU
-  bool control_topology_dirty_ = false, control_positions_dirty_ = false, control_colors_dirty_ = false;
+  ControlUploads control_uploads_;  // what the drawn control's buffers were sent from
   bool state_dirty_ = true;
   DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
   DeformKey deform_key() const;  // what it depends on now

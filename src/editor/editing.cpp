@@ -51,7 +51,6 @@ glm::dvec3 App::selection_centre() const {
 }
 
 void App::selection_changed() {
-  control_colors_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -92,7 +91,6 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
     mirror_edit(P, map, edited);
   }
   doc_.set_points(c, P);
-  control_positions_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -142,7 +140,7 @@ void App::undo() {
     }
     if (!apply_pose_edit(e, false)) continue;  // stale
     history_.undone(std::move(e));
-    control_positions_dirty_ = state_dirty_ = true;
+    state_dirty_ = true;
     return;
   }
   notify("Nothing to undo.");
@@ -173,7 +171,7 @@ void App::redo() {
     }
     if (!apply_pose_edit(e, true)) continue;  // stale
     history_.redone(std::move(e));
-    control_positions_dirty_ = state_dirty_ = true;
+    state_dirty_ = true;
     return;
   }
   notify("Nothing to redo.");

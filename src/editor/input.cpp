@@ -85,7 +85,6 @@ void App::handle_shortcuts() {
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
           doc_.set_points(active(), ui_.drag_before);
-          control_positions_dirty_ = true;
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
         } else if (bind_.running()) {

@@ -39,7 +39,6 @@ void App::remove_parent_cage() {
   if (doc_.parent.valid() && fine.valid() && lv_.fine_version == fine.version && lv_.applied.rows() == fine.size()) {
     doc_.set_points(fine, fine.posed - lv_.applied);
     shift_fine_history(-lv_.applied);
-    control_positions_dirty_ = true;
   }
   history_.erase_if([](const Edit& e) { return e.which == Which::Parent; });
   doc_.remove_control(Which::Parent);  // its version is never reused: bindings are keyed on it
@@ -49,7 +48,6 @@ void App::remove_parent_cage() {
   lv_.applied.resize(0, 3);
   lv_.parent_posed_seen.resize(0, 3);
   lv_.fine_version = fine.version;
-  if (lv_.parent_active) control_topology_dirty_ = true;
   lv_.parent_active = false;
   lv_.kept_levels.clear();
   lv_.kept_siblings.clear();
@@ -129,7 +127,7 @@ void App::levels_frame() {
   doc_.set_points(fine, fine.posed + delta);
   shift_fine_history(delta);
   lv_.applied = now;
-  control_positions_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
   lv_.ghost_dirty = true;
 }
 
@@ -159,7 +157,6 @@ bool App::levels_shortcut(const KeyEvent& k) {
   set_local_active(-1);
   if (coarse != lv_.parent_active) {
     lv_.parent_active = coarse;
-    control_topology_dirty_ = true;
     lv_.ghost_dirty = true;
     state_dirty_ = true;
   }
@@ -193,7 +190,6 @@ void App::levels_draw_panel() {
   ImGui::SameLine();
   ImGui::TextDisabled("PgDn");
   if (was != parent_editing()) {
-    control_topology_dirty_ = true;
     lv_.ghost_dirty = true;
     state_dirty_ = true;
   }

@@ -161,7 +161,6 @@ void App::locals_frame() {
     c.applied = from_coarse;
     shift_local_history(c, delta);
     lc_.lines_dirty = true;
-    if (static_cast<int>(i) == lc_.active) control_positions_dirty_ = true;
   }
   state_dirty_ = true;
 }
@@ -189,7 +188,6 @@ void App::set_local_active(int i) {
   if (i == lc_.active) return;
   lc_.active = i;
   if (i >= 0) lv_.parent_active = false;
-  control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = true;
   state_dirty_ = true;
 }
@@ -223,7 +221,6 @@ void App::remove_local_cage(int i) {
   lc_.cages.erase(lc_.cages.begin() + i);
   doc_.local_cages_changed();
   lc_.active = -1;
-  control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
 }
 

@@ -94,7 +94,6 @@ void App::modal_end(bool confirm) {
     push_edit(modal_.before, names[int(modal_.kind)]);
   } else {
     doc_.set_points(c, modal_.before);
-    control_positions_dirty_ = true;
   }
   modal_ = ModalTransform{};
   state_dirty_ = true;

@@ -52,7 +52,7 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   auto mesh = doc_.mesh;
   lv_.findings_version = c.version;
   lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, c.version);
-  control_positions_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
   lv_.ghost_dirty = true;
 }
 

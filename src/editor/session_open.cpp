@@ -135,7 +135,6 @@ void App::apply_session(const Session& s) {
   if (first != doc_.mode) set_mode(first);
   vf_under_ = first == Mode::VectorField ? Mode::Mvc : (mode == Mode::VectorField ? first : under);
   pending_vf_entry_ = mode == Mode::VectorField;
-  control_positions_dirty_ = control_topology_dirty_ = control_colors_dirty_ = true;
   if (ui_.auto_bind || pending_vf_entry_) request_bind();
 
   wf_.session_path = pending_session_path_;

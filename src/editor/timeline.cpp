@@ -133,7 +133,6 @@ void App::set_frame(double f) {
   ControlState& c = bound_control();
   if (doc_.track.num_points() != c.size()) return;
   doc_.set_points(c, doc_.track.evaluate(f));
-  control_positions_dirty_ = true;
   // a pose from the track is not an edit of the document
   (doc_.mode == Mode::Ffd ? saved_.lattice_posed : saved_.cage_posed) = c.posed;
 }

@@ -85,7 +85,6 @@ void App::draw_menu() {
       const MatrixX3d before = c.posed;
       doc_.set_points(c, c.rest->points);
       push_edit(before, "Reset pose");
-      control_positions_dirty_ = true;
     }
     ImGui::EndMenu();
   }
