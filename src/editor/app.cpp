@@ -152,10 +152,9 @@ void App::open_pose(const std::string& path) {
                        (c.rest->is_lattice() ? "lattice" : "cage") + " has " + std::to_string(c.size()) +
                        "; a pose is the same cage or lattice with its points moved.");
   const MatrixX3d before = c.posed;
-  c.posed = V;
-  doc_.touch();
+  doc_.set_points(c, V);
   push_edit(before, "Load pose");
-  control_positions_dirty_ = deform_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
          fs::path(path).filename().string());
   config_.add_recent(path);
@@ -186,7 +185,6 @@ void App::install_loaded(LoadedScene& loaded) {
                        loaded.control_source);
       doc_.set_lattice_dims(loaded.control->lattice->dims);
       doc_.set_mode(Mode::Ffd);
-      control_topology_dirty_ = true;
     } else {
       set_cage(loaded.control, loaded.control_source);
       if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField) {
@@ -202,7 +200,6 @@ void App::install_loaded(LoadedScene& loaded) {
     ui_.prompt_no_cage = true;
     if (doc_.mode == Mode::Ffd) make_lattice(false);
   }
-  deform_dirty_ = true;
   state_dirty_ = true;
   overlay_dirty_ = true;
   if (doc_.mode == Mode::VectorField) vf_enter();
@@ -214,8 +211,6 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   doc_.set_control(Which::Cage, std::move(cage), std::move(edges), std::move(source));
   // edits of the old cage no longer apply
   history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
-  control_topology_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
 }
 
@@ -234,20 +229,11 @@ void App::make_lattice(bool keep_pose) {
   const LatticeSpec spec = fit_lattice(doc_.mesh->V, dims, doc_.lattice_padding);
   auto& L = doc_.lattice;
   const bool same = keep_pose && L.valid() && L.rest->lattice && L.rest->lattice->dims == spec.dims;
-  auto rest = std::make_shared<Control>(cd::make_lattice(spec));
-  L.rest = rest;
-  if (!same) {
-    L.posed = rest->points;
-    L.selected.assign(L.size(), 0);
-    // edits of the old lattice no longer apply
-    history_.erase_if([](const Edit& e) { return e.which == Which::Lattice; });
-  }
-  L.edges = lattice_edges(spec);
-  L.version++;
-  L.source = "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
-  doc_.touch();
-  control_topology_dirty_ = true;
-  deform_dirty_ = true;
+  // edits of the old lattice no longer apply
+  if (!same) history_.erase_if([](const Edit& e) { return e.which == Which::Lattice; });
+  doc_.set_control(Which::Lattice, std::make_shared<Control>(cd::make_lattice(spec)), lattice_edges(spec),
+                   "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]),
+                   same);
   state_dirty_ = true;
 }
 
@@ -260,8 +246,6 @@ void App::set_mode(Mode m) {
   if (m == Mode::VectorField) vf_enter();
   if (m == Mode::Ffd && !doc_.lattice.valid()) make_lattice(false);
   if (m != Mode::Ffd && m != Mode::VectorField && !doc_.cage.valid() && doc_.mesh) ui_.prompt_no_cage = true;
-  control_topology_dirty_ = true;
-  deform_dirty_ = true;
   state_dirty_ = true;
   if (ui_.auto_bind) request_bind();
 }
@@ -304,22 +288,14 @@ bool App::binding_usable() const {
 
 template <class Matrix>
 bool App::deform_bound_impl(const ControlState& c, Matrix& out) const {
-  Control posed;
-  posed.points = c.posed;
-  posed.faces = c.rest->faces;
-  posed.lattice = c.rest->lattice;
   const Binding& binding = *bind_.binding();
   const Deformer* d = find_deformer(binding.method);
   if (!d) d = find_deformer(bind_.method());
   if (!d) return false;
-  // small products run on this thread alone: waking an OpenMP team
-  // costs more than the work (and competes with a running bind)
-  const double work = double(binding.num_vertices) * binding.num_controls;
-  omp_set_num_threads(work > 4e6 ? std::max(1, omp_get_num_procs()) : 1);
   if constexpr (std::is_same_v<Matrix, MatrixX3f>)
-    d->deform(binding, posed, scene_.origin.o, out);  // for drawing: relative to the origin
+    deform_pose(*d, binding, c, scene_.origin.o, out);  // for drawing: relative to the origin
   else
-    d->deform(binding, posed, out);
+    deform_pose(*d, binding, c, out);
   return true;
 }
 
@@ -338,7 +314,6 @@ void App::poll_tasks() {
   }
   if (auto r = bind_.poll()) {
     if (r->value) {
-      deform_dirty_ = true;
       state_dirty_ = true;
       if (!r->value->outside_note.empty()) notify(r->value->outside_note, true);
       if (!r->value->quad_note.empty()) notify(r->value->quad_note, true);
@@ -351,12 +326,21 @@ void App::poll_tasks() {
 
 // ------------------------------------------------------------------ deform
 
+DeformKey App::deform_key() const {
+  // the strokes go on top unless the user is dragging the gizmo or playing
+  // (replaying strokes every frame would cost the frame rate)
+  return {doc_.shape_serial(), bind_.serial(), lc_.binding_serial, scene_.vf_positions_serial,
+          ui_.drag != UiState::Drag::Gizmo && !wf_.playing};
+}
+
 void App::update_deformation() {
   levels_frame();
   locals_frame();
   outside_frame();
-  if (!deform_dirty_ || !doc_.mesh) return;
-  deform_dirty_ = false;
+  if (!doc_.mesh) return;
+  const DeformKey key = deform_key();
+  if (!deform_.due(key)) return;
+  deform_.computing(key);
   const auto t0 = glfwGetTime();
   try {
     MatrixX3d P;
@@ -374,11 +358,7 @@ void App::update_deformation() {
     }
     deformed_layered_ = false;
     ++layer_gen_;
-    // the strokes on top, unless the user is dragging the gizmo or playing
-    // (replaying strokes every frame would cost the frame rate)
-    if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && ui_.drag != UiState::Drag::Gizmo &&
-        !wf_.playing)
-      start_layering();
+    if (doc_.mode != Mode::VectorField && !doc_.vf_strokes.empty() && key.layering) start_layering();
     const double t1 = glfwGetTime();
     mesh_view_.positions_written(doc_.mesh);
     ui_.normals_ms = (glfwGetTime() - t1) * 1000.0;
@@ -429,22 +409,17 @@ void App::upload() {
     if (mesh_view_.positions_sent()) ov_.points_dirty = true;
   }
   const ControlState* c = (doc_.mode == Mode::VectorField) ? nullptr : &active();
-  if (control_topology_dirty_) {
-    control_topology_dirty_ = false;
+  const ControlUploads::Parts send = control_uploads_.update(c, doc_.shape_serial());
+  if (send.topology) {
     ++upload_count_;
-    if (c && c->valid()) {
-      renderer_->set_control_topology(c->edges, c->rest->faces);
-      control_positions_dirty_ = control_colors_dirty_ = true;
-    } else {
-      renderer_->clear_control();
-    }
+    if (send.positions) renderer_->set_control_topology(c->edges, c->rest->faces);
+    else renderer_->clear_control();
   }
-  if (control_positions_dirty_ && c && c->valid()) {
+  if (send.positions) {
     renderer_->set_control_positions(scene_.origin.local(c->posed));
     ++upload_count_;
-    control_positions_dirty_ = false;
   }
-  if (control_colors_dirty_ && c && c->valid()) {
+  if (send.colours) {
     std::vector<float> rgba(static_cast<size_t>(c->size()) * 4);
     for (int i = 0; i < c->size(); ++i) {
       const bool s = c->selected[i];
@@ -453,7 +428,6 @@ void App::upload() {
     }
     renderer_->set_control_colors(rgba);
     ++upload_count_;
-    control_colors_dirty_ = false;
   }
   levels_upload();
   locals_upload();

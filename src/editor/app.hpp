@@ -28,6 +28,8 @@
 #include "editor/camera.hpp"
 #include "editor/config.hpp"
 #include "editor/control_state.hpp"
+#include "editor/control_uploads.hpp"
+#include "editor/deform_step.hpp"
 #include "editor/document.hpp"
 #include "editor/editor.hpp"
 #include "editor/file_browser.hpp"
@@ -63,6 +65,7 @@ struct Scene {
     }
   } vf_base_key;
   MatrixX3d vf_positions;     // #V by 3; empty until the mode is first used
+  std::uint64_t vf_positions_serial = 0;  // bumps whenever vf_positions change
   double vf_volume0 = 0.0;    // volume when vector-field editing began
   double vf_volume = 0.0;     // volume now
   double stroke_volume0 = 0.0;
@@ -370,9 +373,10 @@ class App {
   std::vector<DeferredRelease> deferred_releases_;
   std::vector<std::string> drops_;
 
-  // dirty flags: CPU -> GPU
-  bool control_topology_dirty_ = false, control_positions_dirty_ = false, control_colors_dirty_ = false;
-  bool deform_dirty_ = false, state_dirty_ = true;
+  ControlUploads control_uploads_;  // what the drawn control's buffers were sent from
+  bool state_dirty_ = true;
+  DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
+  DeformKey deform_key() const;  // what it depends on now
 
   // what the offscreen scene was last drawn with
   struct SceneKey {
@@ -434,7 +438,7 @@ class App {
   void draw_timeline();
   void set_frame(double frame);
   void set_key_action();
-  void push_track_edit(std::shared_ptr<const KeyframeTrack> before, std::string label);
+  void push_track_edit(KeyframeTrack after, std::string label);  // the track becomes after, as an undoable edit
   void delete_key_action();
   void toggle_playback();
   void advance_playback();

@@ -83,19 +83,31 @@ void Document::set_mesh(std::shared_ptr<const Mesh> m, std::string name) {
 }
 
 void Document::set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
-                           std::string source) {
+                           std::string source, bool keep_pose) {
   ControlState& c = control(w);
+  const bool keep = keep_pose && rest && c.size() == rest->points.rows();
   c.rest = std::move(rest);
-  c.posed = c.rest ? c.rest->points : MatrixX3d();
+  if (!keep) {
+    c.posed = c.rest ? c.rest->points : MatrixX3d();
+    c.selected.assign(c.size(), 0);
+  }
   c.edges = std::move(edges);
-  c.selected.assign(c.size(), 0);
   c.version++;
   c.source = std::move(source);
   touch();
 }
 
-bool Document::set_pose(Which w, const MatrixX3d& posed) {
+void Document::remove_control(Which w) {
   ControlState& c = control(w);
+  const std::uint64_t version = c.version + 1;
+  c = ControlState{};
+  c.version = version;
+  touch();
+}
+
+bool Document::set_pose(Which w, const MatrixX3d& posed) { return set_points(control(w), posed); }
+
+bool Document::set_points(ControlState& c, const MatrixX3d& posed) {
   if (posed.rows() != c.posed.rows() || same_points(posed, c.posed)) return false;
   c.posed = posed;
   touch();
@@ -114,29 +126,41 @@ void Document::set_strokes(std::vector<VfStroke> strokes) {
   touch();
 }
 
-void Document::set_track(KeyframeTrack t) {
-  track = std::move(t);
+void Document::add_stroke(VfStroke s) {
+  vf_strokes.push_back(std::move(s));
   touch();
 }
 
+void Document::set_track(KeyframeTrack t) {
+  track = std::move(t);
+  touch_settings();
+}
+
+bool Document::set_interpolation(Interpolation i) {
+  if (track.interpolation() == i) return false;
+  track.set_interpolation(i);
+  touch_settings();
+  return true;
+}
+
 namespace {
+// field = v; false, and no change, when it already is v.
 template <class T>
-bool set_value(T& field, const T& v, Document& d) {
+bool assign(T& field, const T& v) {
   if (field == v) return false;
   field = v;
-  d.touch();
   return true;
 }
 }  // namespace
 
-bool Document::set_mode(Mode m) { return set_value(mode, m, *this); }
-bool Document::set_grid(int cells) { return set_value(grid, cells, *this); }
-bool Document::set_basis(int b) { return set_value(basis, b, *this); }
-bool Document::set_lattice_padding(float p) { return set_value(lattice_padding, p, *this); }
+bool Document::set_mode(Mode m) { return assign(mode, m) && bumped(true); }
+bool Document::set_grid(int cells) { return assign(grid, cells) && bumped(false); }
+bool Document::set_basis(int b) { return assign(basis, b) && bumped(false); }
+bool Document::set_lattice_padding(float p) { return assign(lattice_padding, p) && bumped(false); }
 bool Document::set_lattice_dims(const std::array<int, 3>& dims) {
   if (std::equal(dims.begin(), dims.end(), lattice_dims)) return false;
   std::copy(dims.begin(), dims.end(), lattice_dims);
-  touch();
+  touch_settings();
   return true;
 }
 

@@ -84,9 +84,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
-          active().posed = ui_.drag_before;
-          doc_.touch();
-          control_positions_dirty_ = deform_dirty_ = true;
+          doc_.set_points(active(), ui_.drag_before);
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
         } else if (bind_.running()) {
@@ -146,7 +144,6 @@ void App::handle_viewport_input() {
         gizmo_.end_drag();
         const char* names[] = {"Move", "Rotate", "Scale"};
         push_edit(ui_.drag_before, names[int(gizmo_.mode)]);
-        deform_dirty_ = true;  // once more without the drag: the strokes go back on top
       } else if (ui_.drag == UiState::Drag::Click || ui_.drag == UiState::Drag::Box) {
         // pick: nearest point within 10 px (closest to the eye on ties); box: all inside
         const bool shift = ui_.click_modifiers & 1, ctrl = ui_.click_modifiers & 2;

@@ -117,9 +117,10 @@ void App::locals_frame() {
   if (auto r = lc_.binder.poll()) {
     if (r->value) {
       lc_.binding = r->value;
+      ++lc_.binding_serial;
       lc_.bound_key = lc_.bind_key;
       lc_.parent_seen.resize(0, 3);  // follow the coarse pose now
-      deform_dirty_ = state_dirty_ = true;
+      state_dirty_ = true;
       // the fine cage's own notes came with its binding
       const std::string fine = doc_.cage.source + ": ";
       for (const std::string& n : lc_.binding->notes)
@@ -156,12 +157,10 @@ void App::locals_frame() {
     const MatrixX3d from_coarse = disp.back()[i + 1] - stack.levels.back()[i + 1].own_edit();
     const MatrixX3d delta = from_coarse - c.applied;
     if (delta.cwiseAbs().maxCoeff() == 0.0) continue;
-    c.state.posed += delta;
-    doc_.touch();
+    doc_.set_points(c.state, c.state.posed + delta);
     c.applied = from_coarse;
     shift_local_history(c, delta);
     lc_.lines_dirty = true;
-    if (static_cast<int>(i) == lc_.active) control_positions_dirty_ = true;
   }
   state_dirty_ = true;
 }
@@ -189,7 +188,6 @@ void App::set_local_active(int i) {
   if (i == lc_.active) return;
   lc_.active = i;
   if (i >= 0) lv_.parent_active = false;
-  control_topology_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = true;
   state_dirty_ = true;
 }
@@ -208,7 +206,7 @@ void App::add_local_cage(const std::string& path) {
   meta.falloff = 0.1;
   meta.rest_points = rest->points;
   lc_.cages.push_back(make_local(rest, std::move(meta), ++lc_.serial));
-  doc_.touch();
+  doc_.local_cages_changed();
   set_local_active(static_cast<int>(lc_.cages.size()) - 1);
   lc_.lines_dirty = true;
   notify("Local cage " + fs::path(path).filename().string() +
@@ -221,9 +219,8 @@ void App::remove_local_cage(int i) {
   const auto stale = [v](const Edit& e) { return e.which == Which::Local && e.version == v; };
   history_.erase_if(stale);
   lc_.cages.erase(lc_.cages.begin() + i);
-  doc_.touch();
+  doc_.local_cages_changed();
   lc_.active = -1;
-  control_topology_dirty_ = deform_dirty_ = true;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
 }
 
@@ -245,6 +242,7 @@ void App::locals_apply_session(const Session& s) {
   lc_.cages.clear();
   lc_.active = -1;
   lc_.binding.reset();
+  ++lc_.binding_serial;
   lc_.bound_key.clear();
   lc_.bind_key.clear();
   lc_.parent_seen.resize(0, 3);

@@ -93,12 +93,10 @@ void App::modal_end(bool confirm) {
     show_in_fields(T);
     push_edit(modal_.before, names[int(modal_.kind)]);
   } else {
-    c.posed = modal_.before;
-    doc_.touch();
-    control_positions_dirty_ = true;
+    doc_.set_points(c, modal_.before);
   }
   modal_ = ModalTransform{};
-  deform_dirty_ = state_dirty_ = true;
+  state_dirty_ = true;
 }
 
 }  // namespace cd::editor
