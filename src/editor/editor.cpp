@@ -255,9 +255,10 @@ void App::frame() {
   const bool tasks = bind_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
                      sequence_task_.running() || ls_task_.running() || lv_.binder.running() || lv_.checker.running();
   // After input ImGui needs a few frames to settle (hover, popups): 0.3 s of
-  // them, or 50 ms (three frames) while a task runs, whose worker gets the
-  // cores only between frames.
-  const double settle = tasks ? 0.05 : 0.3;
+  // them, or 20 ms (the input's frame and one more) while a task runs, whose
+  // worker gets the cores only between frames: on llvmpipe each frame of a
+  // 26k-vertex mesh takes both cores for 10-25 ms.
+  const double settle = tasks ? 0.02 : 0.3;
   const bool animating = ui_.drag != UiState::Drag::None || modal_.active() || wf_.playing || now0 - last_activity_ < settle ||
                          !options_.screenshot_path.empty() || !pending_capture_.empty() || redraw_frames_ > 0;
   if (redraw_frames_ > 0) --redraw_frames_;
