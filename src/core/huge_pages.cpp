@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <new>
+#include <string>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -23,23 +25,62 @@ void advise_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
-void populate_pages(void* data, std::size_t bytes) {
-  advise_huge_pages(data, bytes);
+namespace {
+
 #if defined(__linux__)
 #ifndef MADV_POPULATE_WRITE
 #define MADV_POPULATE_WRITE 23
 #endif
-  constexpr std::uintptr_t kPage = 4096;
+
+// Whether anonymous memory advised MADV_HUGEPAGE gets 2 MiB pages: the
+// system's transparent huge pages are "always" or "madvise".
+bool huge_pages_offered() {
+  static const bool offered = [] {
+    std::FILE* f = std::fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
+    if (!f) return false;
+    char buf[128] = {};
+    const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+    std::fclose(f);
+    const std::string s(buf, n);
+    return s.find("[always]") != std::string::npos || s.find("[madvise]") != std::string::npos;
+  }();
+  return offered;
+}
+
+// MADV_POPULATE_WRITE over [first, last) (page-aligned), in 1 MiB steps: the
+// kernel holds the process's memory-map lock for the whole of one call, a
+// thread that maps or unmaps memory meanwhile waits for it, and a bind thread
+// runs at idle priority, so it may wait for a core while holding it.
+void populate_small_pages(std::uintptr_t first, std::uintptr_t last) {
+  constexpr std::uintptr_t kStep = std::uintptr_t(1) << 20;
+  for (std::uintptr_t p = first; p < last; p += kStep)
+    madvise(reinterpret_cast<void*>(p), std::min(kStep, last - p), MADV_POPULATE_WRITE);
+}
+#endif
+
+}  // namespace
+
+void populate_pages(void* data, std::size_t bytes) {
+  advise_huge_pages(data, bytes);
+#if defined(__linux__)
+  if (!data || bytes < (std::size_t(64) << 10)) return;
+  constexpr std::uintptr_t kPage = 4096, kHuge = std::uintptr_t(2) << 20;
   const auto begin = reinterpret_cast<std::uintptr_t>(data);
   const std::uintptr_t first = begin & ~(kPage - 1);
   const std::uintptr_t last = (begin + bytes + kPage - 1) & ~(kPage - 1);
-  // In 4 MiB steps: the kernel holds the process's memory-map lock for the
-  // whole of one call, and a thread that maps or unmaps memory meanwhile (the
-  // editor's frame, the renderer) waits for it; a step takes ~0.3 ms.
-  constexpr std::uintptr_t kStep = std::uintptr_t(4) << 20;
-  if (data && bytes >= (std::size_t(64) << 10))
-    for (std::uintptr_t p = first; p < last; p += kStep)
-      madvise(reinterpret_cast<void*>(p), std::min(kStep, last - p), MADV_POPULATE_WRITE);
+  const std::uintptr_t huge_first = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t huge_last = (begin + bytes) & ~(kHuge - 1);
+  if (!huge_pages_offered() || huge_first >= huge_last) {
+    populate_small_pages(first, last);
+    return;
+  }
+  populate_small_pages(first, huge_first);
+  populate_small_pages(huge_last, last);
+  // One write fault per 2 MiB page, an atomic add of zero that keeps the
+  // contents: a fault takes only its own region's lock, not the process's
+  // memory-map lock that MADV_POPULATE_WRITE holds.
+  for (std::uintptr_t p = huge_first; p < huge_last; p += kHuge)
+    __atomic_fetch_add(reinterpret_cast<unsigned char*>(p), static_cast<unsigned char>(0), __ATOMIC_RELAXED);
 #endif
 }
 

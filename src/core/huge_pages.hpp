@@ -13,13 +13,16 @@ namespace cd {
 // no-op where the system does not offer them or the buffer is small.
 void advise_huge_pages(void* data, std::size_t bytes);
 
-// advise_huge_pages, then maps every page of [data, data + bytes) writable in
-// one call (madvise MADV_POPULATE_WRITE, Linux 5.14+): the pages' contents
-// are kept (zero for a fresh mapping), only the faults are taken up front, at
-// a fraction of their cost one by one (on this virtual machine 0.7 us a 4 KiB
-// page instead of 12 us, and the unaligned head and tail of the buffer are
-// small pages). For big buffers filled right after; where the call is not
-// supported the pages fault in as they are written.
+// advise_huge_pages, then maps every page of [data, data + bytes) writable:
+// the pages' contents are kept (zero for a fresh mapping), only the faults
+// are taken up front, at a fraction of their cost one by one. Each 2 MiB page
+// of the aligned interior takes one write fault; the small pages of the
+// unaligned head and tail are mapped by madvise MADV_POPULATE_WRITE (Linux
+// 5.14+; on this virtual machine 0.7 us a 4 KiB page instead of 12 us), in
+// short calls, since each holds the process's memory-map lock and the editor's
+// frame waits for that lock when it maps memory. Where the system offers no
+// transparent huge pages the whole range goes the MADV_POPULATE_WRITE way;
+// where that call is not supported the pages fault in as they are written.
 void populate_pages(void* data, std::size_t bytes);
 
 // Blocks of at least this many bytes are mapped by huge_alloc as whole,

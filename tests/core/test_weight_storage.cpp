@@ -8,8 +8,15 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "core/deformer.hpp"
+#include "core/huge_pages.hpp"
 #include "core/weight_storage.hpp"
 #include "test_util.hpp"
 
@@ -68,6 +75,36 @@ TEST(HugeMatrix, ABigFreshMatrixIsWholeAlignedHugePagesReadingZero) {
   const cd::HugeMatrixXfR small(10, 10);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % 64, 0u);
 }
+
+#ifdef __linux__
+// populate_pages on an unaligned range of a fresh mapping that already holds
+// a few written bytes: afterwards the kernel (mincore) reports every page of
+// the range resident, the written bytes are unchanged and the rest reads zero.
+TEST(HugePages, PopulateMapsEveryPageOfTheRangeAndKeepsItsContents) {
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const std::size_t len = std::size_t(12) << 20;
+  void* map = mmap(nullptr, len, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  auto* bytes = static_cast<unsigned char*>(map);
+  // a range whose ends are not on 2 MiB (nor 4 KiB) boundaries
+  const std::size_t off = 3 * page + 100, n = (std::size_t(9) << 20) + 5 * page + 17;
+  unsigned char* data = bytes + off;
+  const std::vector<std::size_t> marks = {0, 12345, std::size_t(3) << 20, n / 2 + 7, n - 1};
+  for (std::size_t k = 0; k < marks.size(); ++k) data[marks[k]] = static_cast<unsigned char>(17 + k);
+  cd::populate_pages(data, n);
+  const std::size_t first = off / page, last = (off + n + page - 1) / page;
+  std::vector<unsigned char> resident(len / page);
+  ASSERT_EQ(mincore(map, len, resident.data()), 0);
+  std::size_t missing = 0;
+  for (std::size_t p = first; p < last; ++p) missing += (resident[p] & 1) == 0;
+  EXPECT_EQ(missing, 0u) << "of " << last - first << " pages";
+  for (std::size_t k = 0; k < marks.size(); ++k) EXPECT_EQ(data[marks[k]], 17 + k) << "byte " << marks[k];
+  std::size_t nonzero = 0;
+  for (std::size_t i = 0; i < n; ++i) nonzero += data[i] != 0;
+  EXPECT_EQ(nonzero, marks.size());
+  munmap(map, len);
+}
+#endif
 
 TEST(HugeMatrix, CopiesAreDeepMovesHandOverReshapesKeepTheStorage) {
   MatrixXfR a(400, 250);  // 400 KB: huge
