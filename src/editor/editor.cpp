@@ -8,6 +8,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <stb_image_write.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -49,7 +50,22 @@ void glfw_error(int code, const char* text) { std::cerr << "GLFW error " << code
 
 }  // namespace
 
+// The UI thread's heap grows in 64 MiB steps, never shrinks, and serves
+// blocks up to 64 MiB itself, so a frame (the renderer's per-frame buffers,
+// the state snapshot) rarely calls brk or mmap. Either takes the process's
+// memory-map lock for writing, and a bind thread, which runs at idle priority,
+// can hold that lock for reading across the tens of milliseconds it waits
+// for a core: a frame that asks for it then waits as long.
+static void keep_the_ui_heap() {
+#ifdef M_TOP_PAD
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+#endif
+}
+
 int run(const LaunchOptions& options) {
+  keep_the_ui_heap();
   App app(options);
   return app.run();
 }
