@@ -101,6 +101,7 @@ struct LevelSetView {
 // Where the last frame's time went, in milliseconds (the status bar).
 struct FrameTimes {
   double ui_ms = 0, deform_ms = 0, upload_ms = 0, scene_ms = 0, imgui_ms = 0, swap_ms = 0;
+  int scene_div = 1;  // the scene's resolution divisor (scene_resolution.hpp)
 };
 
 // Everything the panels and the viewport input read and write.
@@ -144,6 +145,7 @@ struct UiState {
   bool show_help = false;
   bool browser_was_visible = false;  // for the test hook's state file
   bool half_res_warmed = false;      // the software half-resolution path has run once
+  int edit_div = 0;                  // an edit drag's scene divisor, held to its end (0: none)
 
   // measurements for the status bar
   double fps = 0.0, frame_ms = 0.0, work_ms = 0.0, deform_ms = 0.0, normals_ms = 0.0;

@@ -22,6 +22,7 @@
 #include "core/resources.hpp"
 #include "editor/app.hpp"
 #include "editor/gl.hpp"
+#include "editor/scene_resolution.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
@@ -194,7 +195,7 @@ int App::run() {
     frame_log_ = std::fopen(options_.frame_log_path.c_str(), "w");
     if (!frame_log_) std::cerr << "warning: cannot write the frame log " << options_.frame_log_path << ".\n";
     else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running wait_ms "
-                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms\n");
+                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div\n");
   }
 
   // the scene: the given files, else the bundled default scene
@@ -401,9 +402,9 @@ void App::frame() {
   ui_.fps = 0.9 * ui_.fps + 0.1 * (interval > 0 ? 1000.0 / interval : 0.0);
   if (frame_log_) {
     const FrameTimes& t = ui_.times;
-    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f\n", frame_index_, interval, work,
-                 bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms, t.ui_ms,
-                 t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
+    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f %d\n", frame_index_, interval,
+                 work, bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms, t.ui_ms,
+                 t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms, t.scene_div);
     std::fflush(frame_log_);
   }
   ++frame_index_;
@@ -432,17 +433,14 @@ void App::render_scene() {
   s.show_control = ui_.show_control && has_editable_control();
   s.show_control_faces = ui_.show_control_faces && doc_.mode != Mode::Ffd;
   s.point_size = 9.0f * ui_.ui_scale * sx;
-  // On a software rasteriser, while the view is being dragged, the scene is
-  // drawn at half resolution and stretched; full resolution once it stops.
+  // On a software rasteriser a view or edit drag may draw the scene at half
+  // resolution (scene_resolution.hpp); full resolution once it stops.
   const bool navigating = ui_.drag == UiState::Drag::Orbit || ui_.drag == UiState::Drag::Pan ||
                           ui_.drag == UiState::Drag::Dolly || ImGui::GetIO().MouseWheel != 0;
-  // The same while a gizmo drag or a G/R/S runs, when a full-resolution
-  // scene took longer than 20 ms to draw (llvmpipe on a big mesh).
   const bool editing = ui_.drag == UiState::Drag::Gizmo || modal_.active();
-  const int div = (renderer_->software() && ((navigating && bind_.running()) ||
-                                             ((navigating || editing) && full_scene_ms_ > 20.0)))
-                      ? 2
-                      : 1;
+  const int div = scene_divisor(renderer_->software(), navigating, bind_.running(), editing, full_scene_ms_,
+                                ui_.edit_div);
+  ui_.times.scene_div = div;
   const int rw = std::max(1, w / div), rh = std::max(1, h / div);
   s.point_size /= float(div);
   // redraw the scene only when something it shows changed

@@ -5,7 +5,7 @@
 # The editor's model without GL (history, document, when to deform, which control buffers to send):
 # plain unit tests; no GL is linked.
 add_executable(editor_model_tests history_tests.cpp document_tests.cpp deform_step_tests.cpp
-  control_uploads_tests.cpp
+  control_uploads_tests.cpp scene_resolution_tests.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/deform_step.cpp ${CMAKE_SOURCE_DIR}/src/editor/bind_service.cpp)
 target_include_directories(editor_model_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
