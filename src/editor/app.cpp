@@ -26,18 +26,6 @@
 namespace cd::editor {
 namespace fs = std::filesystem;
 
-namespace {
-
-bool is_lattice_file(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i < 5 && std::getline(in, line); ++i)
-    if (line.rfind("# cagedeform lattice", 0) == 0) return true;
-  return false;
-}
-
-}  // namespace
-
 App::App(LaunchOptions options) : options_(std::move(options)) {}
 
 App::~App() {
@@ -79,34 +67,7 @@ void App::open_files(const std::string& mesh_path, const std::string& cage_path)
   cancel_bind();
   loader_label_ = "Loading " + fs::path(mesh_path).filename().string();
   const std::string m = mesh_path, c = cage_path;
-  loader_.start([m, c](Progress& progress) {
-    LoadedScene out;
-    progress.set_stage("reading " + fs::path(m).filename().string());
-    progress.set(0.05);
-    out.mesh = std::make_shared<Mesh>(read_mesh(m));
-    progress.check();
-    progress.set(0.7);
-    if (!c.empty()) {
-      progress.set_stage("checking " + fs::path(c).filename().string());
-      if (is_lattice_file(c)) {
-        out.control = std::make_shared<Control>(load_lattice(c));
-        out.control_is_lattice = true;
-      } else {
-        out.control = std::make_shared<Control>(load_cage(c, &out.warnings));
-        const CageReport r = check_cage(out.control->points, out.control->faces,
-                                        fs::path(c).filename().string(), out.mesh.get());
-        for (const auto& w : r.warnings)
-          if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end())
-            out.warnings.push_back(w);
-        if (r.outside_vertices > 0)
-          out.warnings.push_back(std::to_string(r.outside_vertices) + " mesh vertices lie outside the cage " +
-                                 fs::path(c).filename().string() + "; they are extrapolated.");
-      }
-      out.control_source = c;
-    }
-    progress.set(1.0);
-    return out;
-  });
+  loader_.start([m, c](Progress& progress) { return load_scene({m, nullptr, c, ControlKind::FromFile}, progress); });
   if (!is_default_scene_) {
     config_.add_recent(mesh_path);
     if (!cage_path.empty()) config_.add_recent(cage_path);
@@ -118,21 +79,7 @@ void App::open_cage(const std::string& path) {
   loader_label_ = "Loading cage " + fs::path(path).filename().string();
   auto mesh = doc_.mesh;
   loader_.start([path, mesh](Progress& progress) {
-    LoadedScene out;
-    progress.set_stage("checking " + fs::path(path).filename().string());
-    if (is_lattice_file(path)) {
-      out.control = std::make_shared<Control>(load_lattice(path));
-      out.control_is_lattice = true;
-    } else {
-      out.control = std::make_shared<Control>(load_cage(path, &out.warnings));
-      const CageReport r = check_cage(out.control->points, out.control->faces,
-                                      fs::path(path).filename().string(), mesh.get());
-      if (r.outside_vertices > 0)
-        out.warnings.push_back(std::to_string(r.outside_vertices) + " mesh vertices lie outside the cage " +
-                               fs::path(path).filename().string() + "; they are extrapolated.");
-    }
-    out.control_source = path;
-    return out;
+    return load_scene({"", mesh, path, ControlKind::FromFile}, progress);
   });
   config_.add_recent(path);
 }

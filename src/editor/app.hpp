@@ -42,6 +42,7 @@
 #include "editor/outside_view.hpp"
 #include "editor/render_origin.hpp"
 #include "editor/renderer.hpp"
+#include "editor/scene_load.hpp"
 #include "editor/task.hpp"
 
 namespace cd::editor {
@@ -153,14 +154,6 @@ struct UiState {
   float panel_width = 330.0f;
   Viewport viewport;
   float ui_scale = 1.0f;
-};
-
-struct LoadedScene {
-  std::shared_ptr<Mesh> mesh;  // null when only a control was loaded
-  std::shared_ptr<Control> control;
-  std::string control_source;
-  bool control_is_lattice = false;
-  std::vector<std::string> warnings;
 };
 
 struct KeyEvent {

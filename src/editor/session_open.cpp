@@ -42,27 +42,9 @@ void App::open_session(const std::string& path, bool from_recovery) {
   wf_.playing = false;
   if (!from_recovery) config_.add_recent(path);
   loader_label_ = "Opening " + fs::path(path).filename().string();
-  const std::string mesh_path = s.mesh_path, control_path = s.control_path, kind = s.control_kind;
-  loader_.start([mesh_path, control_path, kind](Progress& progress) {
-    LoadedScene out;
-    progress.set_stage("reading " + fs::path(mesh_path).filename().string());
-    progress.set(0.05);
-    out.mesh = std::make_shared<Mesh>(read_mesh(mesh_path));
-    progress.check();
-    progress.set(0.7);
-    if (kind != "none" && !control_path.empty()) {
-      progress.set_stage("checking " + fs::path(control_path).filename().string());
-      if (kind == "lattice") {
-        out.control = std::make_shared<Control>(load_lattice(control_path));
-        out.control_is_lattice = true;
-      } else {
-        out.control = std::make_shared<Control>(load_cage(control_path, &out.warnings));
-      }
-      out.control_source = control_path;
-    }
-    progress.set(1.0);
-    return out;
-  });
+  SceneFiles files{s.mesh_path, nullptr, s.control_kind == "none" ? std::string() : s.control_path,
+                   s.control_kind == "lattice" ? ControlKind::Lattice : ControlKind::Cage};
+  loader_.start([files](Progress& progress) { return load_scene(files, progress); });
   pending_session_ = std::move(s);
   pending_old_mesh_ = doc_.mesh.get();
   pending_session_path_ = source;
