@@ -9,10 +9,7 @@
 // deformed mesh is that map of the rest mesh, computed here by hand.
 #include "editor/deform_step.hpp"
 
-#if defined(GLFW_VERSION_MAJOR) || defined(IMGUI_VERSION) || defined(GL_VERSION_1_0) || defined(__gl_h_) || \
-    defined(GLCOREARB_H)
-#error "editor/deform_step.hpp pulls in GL, GLFW or Dear ImGui"
-#endif
+#include "no_gl_guard.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,10 +8,7 @@
 // with it, and this target links none of them.
 #include "editor/document.hpp"
 
-#if defined(GLFW_VERSION_MAJOR) || defined(IMGUI_VERSION) || defined(GL_VERSION_1_0) || defined(__gl_h_) || \
-    defined(GLCOREARB_H)
-#error "editor/document.hpp pulls in GL, GLFW or Dear ImGui"
-#endif
+#include "no_gl_guard.hpp"
 
 #include <gtest/gtest.h>
 
