@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <new>
 #include <string>
+#include <vector>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -81,6 +82,20 @@ void populate_pages(void* data, std::size_t bytes) {
   // memory-map lock that MADV_POPULATE_WRITE holds.
   for (std::uintptr_t p = huge_first; p < huge_last; p += kHuge)
     __atomic_fetch_add(reinterpret_cast<unsigned char*>(p), static_cast<unsigned char>(0), __ATOMIC_RELAXED);
+  // A 2 MiB block that had small pages before (reused heap memory) got one
+  // more small page from that fault, not a huge one: map the rest of it.
+  const std::size_t pages = (huge_last - huge_first) / kPage, per_block = kHuge / kPage;
+  std::vector<unsigned char> resident(pages);
+  if (mincore(reinterpret_cast<void*>(huge_first), huge_last - huge_first, resident.data()) != 0) {
+    populate_small_pages(huge_first, huge_last);
+    return;
+  }
+  for (std::size_t b = 0; b < pages; b += per_block)
+    for (std::size_t q = b; q < b + per_block; ++q)
+      if (!(resident[q] & 1)) {
+        populate_small_pages(huge_first + b * kPage, huge_first + (b + per_block) * kPage);
+        break;
+      }
 #endif
 }
 

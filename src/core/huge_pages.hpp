@@ -16,7 +16,9 @@ void advise_huge_pages(void* data, std::size_t bytes);
 // advise_huge_pages, then maps every page of [data, data + bytes) writable:
 // the pages' contents are kept (zero for a fresh mapping), only the faults
 // are taken up front, at a fraction of their cost one by one. Each 2 MiB page
-// of the aligned interior takes one write fault; the small pages of the
+// of the aligned interior takes one write fault (a block that already held
+// small pages, as reused heap memory may, is then completed like the ends,
+// as mincore shows); the small pages of the
 // unaligned head and tail are mapped by madvise MADV_POPULATE_WRITE (Linux
 // 5.14+; on this virtual machine 0.7 us a 4 KiB page instead of 12 us), in
 // short calls, since each holds the process's memory-map lock and the editor's
