@@ -65,13 +65,15 @@ class HugeMatrix : public Eigen::Map<Plain> {
 
   // rows by cols. The storage is kept when the number of entries is the same
   // (the contents are then kept, reshaped), else replaced (contents undefined).
+  // The old storage is freed before the new one is mapped, so the peak is the
+  // larger of the two, not their sum.
   void resize(Eigen::Index rows, Eigen::Index cols) {
-    if (rows * cols != this->size()) {
-      HugeMatrix gone;
-      swap(gone);
-      if (rows * cols > 0) rebind(static_cast<Scalar*>(huge_alloc(sizeof(Scalar) * rows * cols)), rows, cols);
+    if (rows * cols == this->size()) {
+      rebind(this->data(), rows, cols);
+      return;
     }
-    rebind(this->data(), rows, cols);
+    HugeMatrix().swap(*this);
+    rebind(rows * cols > 0 ? static_cast<Scalar*>(huge_alloc(sizeof(Scalar) * rows * cols)) : nullptr, rows, cols);
   }
   void setZero(Eigen::Index rows, Eigen::Index cols) {
     resize(rows, cols);

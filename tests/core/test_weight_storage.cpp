@@ -128,6 +128,14 @@ TEST(HugeMatrix, CopiesAreDeepMovesHandOverReshapesKeepTheStorage) {
   moved = moved.topRows(10) * 2.f;  // shrinking, reading itself
   ASSERT_EQ(moved.rows(), 10);
   EXPECT_TRUE(moved == (a.topRows(10) * 2.f));
+  moved.resize(0, 7);  // to nothing and back: fresh, writable storage of the new count
+  EXPECT_EQ(moved.size(), 0);
+  EXPECT_EQ(moved.data(), nullptr);
+  moved.resize(700, 300);
+  ASSERT_EQ(moved.size(), 700 * 300);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(moved.data()) % (std::uintptr_t(2) << 20), 0u);
+  moved.setConstant(5.f);
+  EXPECT_EQ(moved(699, 299), 5.f);
   cd::HugeMatrixX3d v;
   EXPECT_EQ(v.rows(), 0);
   EXPECT_EQ(v.cols(), 3);
