@@ -215,8 +215,6 @@ class App {
   void draw_side_panel();
   void draw_status_bar();
   void draw_popups();
-  void draw_toasts();
-  void draw_weight_legend();
   void handle_viewport_input();
   // vector-field mode (vfield.cpp)
   void vf_enter();
