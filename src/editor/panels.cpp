@@ -96,4 +96,45 @@ void draw_method_panel(Document& doc, UiState& ui, const Actions& act) {
   }
 }
 
+void draw_shortcuts(UiState& ui) {
+  if (!ui.show_help) return;
+  const ImGuiViewport* mv = ImGui::GetMainViewport();
+  const ImVec2 centre(mv->Size.x * 0.5f, mv->Size.y * 0.5f);
+  ImGui::SetNextWindowPos(centre, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("Shortcuts", &ui.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+  const char* rows[][2] = {
+      {"Click / Shift / Ctrl-click", "select / add / toggle a point"},
+      {"Drag on empty space", "box select (Shift adds, Ctrl toggles)"},
+      {"A / Alt+A", "select all / none"},
+      {"W / E / T", "move / rotate / scale gizmo (Ctrl snaps)"},
+      {"G / R / S, then X/Y/Z, a number", "move / rotate / scale (Blender): axis lock, typed value; Enter, Esc"},
+      {"Numpad 1 / 3 / 7 (Ctrl: opposite), 5", "front / right / top view (orthographic), perspective on/off"},
+      {"MMB / Alt+LMB", "orbit"},
+      {"Shift+MMB / Alt+MMB", "pan"},
+      {"Wheel / Ctrl+MMB / Alt+RMB", "zoom"},
+      {"F / Home", "frame selection / frame all"},
+      {"Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y", "undo, redo"},
+      {"Ctrl+O / Ctrl+Shift+O", "open session or mesh / cage"},
+      {"Ctrl+S / Ctrl+Shift+S", "save session / save session as"},
+      {"Ctrl+E / Ctrl+Shift+E", "export OBJ, export weights"},
+      {"K / Alt+K", "set / delete the key at this frame"},
+      {"Space, Left / Right", "play / pause, step a frame (Shift: start / end)"},
+      {"O", "soft selection on / off"},
+      {"Ctrl+B, Esc", "bind, cancel the bind or the drag"},
+      {"1-6", "FFD, MVC, harmonic, Green, vector field, quad MVC"},
+      {"Z / V", "wireframe / weight view"},
+      {"F12", "screenshot"},
+  };
+  if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg)) {
+    for (auto& r : rows) {
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r[0]);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
 }  // namespace cd::editor

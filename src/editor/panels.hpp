@@ -30,4 +30,8 @@ void draw_method_selector(const Document& doc, const UiState& ui, const Actions&
 // vector-field mode, whose panel is the tool's (vfield.cpp).
 void draw_method_panel(Document& doc, UiState& ui, const Actions& act);
 
+// The shortcuts window (Help > Shortcuts) while ui.show_help is set; its
+// close button clears it.
+void draw_shortcuts(UiState& ui);
+
 }  // namespace cd::editor
