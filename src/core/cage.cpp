@@ -309,14 +309,14 @@ MatrixX4i mesh_polygons(const Mesh& m, int* split) {
   return P;
 }
 
-Control make_cage(const Mesh& cage_mesh, std::vector<std::string>* warnings) {
+Control make_cage(const Mesh& cage_mesh, std::vector<std::string>* warnings, const Mesh* mesh) {
   const std::string name = cage_mesh.path.empty() ? std::string("cage") : cage_mesh.path;
   int split = 0;
   Control c;
   c.points = cage_mesh.V;
   c.polygons = mesh_polygons(cage_mesh, &split);
   c.faces = cage_mesh.F;
-  CageReport r = check_cage(cage_mesh.V, c.faces, name);
+  CageReport r = check_cage(cage_mesh.V, c.faces, name, mesh);
   if (!r.ok()) throw InvalidInput(r.errors.front());
   r.split_polygons = split;
   check_polygons(c.points, cage_polygons(c), name, r);
@@ -333,8 +333,8 @@ Control make_cage(const Mesh& cage_mesh, std::vector<std::string>* warnings) {
   return c;
 }
 
-Control load_cage(const std::string& path, std::vector<std::string>* warnings) {
-  return make_cage(read_mesh(path), warnings);
+Control load_cage(const std::string& path, std::vector<std::string>* warnings, const Mesh* mesh) {
+  return make_cage(read_mesh(path), warnings, mesh);
 }
 
 Control make_box_cage(const Eigen::Vector3d& mn, const Eigen::Vector3d& mx, int n) {

@@ -55,10 +55,13 @@ std::vector<std::pair<int, int>> polygon_edges(const Control& c);
 // than four sides are fan-triangulated, with a warning saying how many),
 // triangulates for the triangle methods, validates, and reorients an
 // inward cage (adding a warning). Throws InvalidInput with the first error
-// line when the cage is unusable. warnings receives the report's warnings.
-Control load_cage(const std::string& path, std::vector<std::string>* warnings = nullptr);
+// line when the cage is unusable. warnings receives the report's warnings;
+// when mesh is given they include the count of its vertices outside the cage.
+Control load_cage(const std::string& path, std::vector<std::string>* warnings = nullptr,
+                  const Mesh* mesh = nullptr);
 // Same for a cage already in memory.
-Control make_cage(const Mesh& cage_mesh, std::vector<std::string>* warnings = nullptr);
+Control make_cage(const Mesh& cage_mesh, std::vector<std::string>* warnings = nullptr,
+                  const Mesh* mesh = nullptr);
 
 // A closed outward box cage from min to max, each face split into n by n
 // quads (kept as polygons; faces holds their two triangles each).

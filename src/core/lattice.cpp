@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -140,6 +141,14 @@ Control load_lattice(const std::string& path) {
                        "(write one with `cagedeform lattice`).");
   }
   return parse_lattice(path, read_file(path));
+}
+
+bool is_lattice_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int i = 0; i < 5 && std::getline(in, line); ++i)
+    if (line.rfind(kHeader, 0) == 0) return true;
+  return false;
 }
 
 Control parse_lattice(const std::string& path, const std::string& text) {

@@ -43,4 +43,8 @@ Control load_lattice(const std::string& path);
 // load_lattice on the text of an OBJ already read (path only named in messages).
 Control parse_lattice(const std::string& path, const std::string& text);
 
+// Whether one of the file's first five lines starts with the lattice header
+// that write_lattice_obj writes. An unreadable file is not a lattice file.
+bool is_lattice_file(const std::string& path);
+
 }  // namespace cd

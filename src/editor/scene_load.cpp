@@ -1,8 +1,6 @@
 #include "editor/scene_load.hpp"
 
-#include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "core/cage.hpp"
 #include "core/errors.hpp"
@@ -11,22 +9,6 @@
 
 namespace cd::editor {
 namespace fs = std::filesystem;
-
-bool is_lattice_file(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  for (int i = 0; i < 5 && std::getline(in, line); ++i)
-    if (line.rfind("# cagedeform lattice", 0) == 0) return true;
-  return false;
-}
-
-namespace {
-
-void add_once(std::vector<std::string>& to, const std::string& w) {
-  if (std::find(to.begin(), to.end(), w) == to.end()) to.push_back(w);
-}
-
-}  // namespace
 
 LoadedScene load_scene(const SceneFiles& files, Progress& progress) {
   LoadedScene out;
@@ -48,11 +30,7 @@ LoadedScene load_scene(const SceneFiles& files, Progress& progress) {
       out.control = std::make_shared<Control>(load_lattice(files.control_path));
       out.control_is_lattice = true;
     } else {
-      std::vector<std::string> warnings;
-      out.control = std::make_shared<Control>(load_cage(files.control_path, &warnings));
-      for (const auto& w : warnings) add_once(out.warnings, w);
-      const CageReport r = check_cage(out.control->points, out.control->faces, name, mesh.get());
-      for (const auto& w : r.warnings) add_once(out.warnings, w);  // with the mesh: the outside count
+      out.control = std::make_shared<Control>(load_cage(files.control_path, &out.warnings, mesh.get()));
     }
     out.control_source = files.control_path;
   }

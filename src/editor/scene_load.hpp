@@ -33,12 +33,10 @@ struct SceneFiles {
   ControlKind kind = ControlKind::FromFile;
 };
 
-// Whether the file's first five lines carry the lattice header.
-bool is_lattice_file(const std::string& path);
-
 // Reads the files, reporting progress and honouring Cancel between them. A
-// cage is checked (check_cage) against the mesh: its warnings, the count of
-// mesh vertices outside it among them, each once. Throws the core's one
+// cage is loaded with load_cage against the mesh: its warnings, the count of
+// mesh vertices outside it among them. A control file is a lattice when the
+// kind says so or, for FromFile, when is_lattice_file finds the header. Throws the core's one
 // sentence (InvalidInput and friends) for a bad file, Cancelled on Cancel.
 LoadedScene load_scene(const SceneFiles& files, Progress& progress);
 

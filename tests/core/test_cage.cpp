@@ -2,6 +2,9 @@
 // reoriented; mesh vertices outside are counted by winding number.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "core/errors.hpp"
 #include "test_util.hpp"
 
@@ -141,6 +144,47 @@ TEST(Cage, CountsMeshVerticesOutside) {
   EXPECT_EQ(r.outside_vertices, above);
   EXPECT_GT(above, 0);
   EXPECT_TRUE(has_line(r.warnings, "outside the cage"));
+}
+
+// load_cage given the mesh reports the vertices outside once, in the same
+// list as the cage's own findings (here: an inward cage, flipped), counted
+// against the box by coordinates; without the mesh it reports only the cage.
+TEST(Cage, LoadCageWithTheMeshWarnsOnceAboutTheVerticesOutside) {
+  const auto dir = std::filesystem::temp_directory_path() / "cagedeform_test_cage_load";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "reversed.obj").string();
+  const Control b = make_box_cage(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1), 2);
+  {
+    std::ofstream out(path);
+    for (int r = 0; r < b.num_points(); ++r) out << "v " << b.points(r, 0) << ' ' << b.points(r, 1) << ' ' << b.points(r, 2) << '\n';
+    for (int f = 0; f < b.num_faces(); ++f)  // reversed: the cage points inward
+      out << "f " << b.faces(f, 0) + 1 << ' ' << b.faces(f, 2) + 1 << ' ' << b.faces(f, 1) + 1 << '\n';
+  }
+  Mesh mesh;
+  mesh.V = test::random_points(500, Eigen::Vector3d::Constant(-1.6), Eigen::Vector3d::Constant(1.6), 3);
+  int outside = 0;
+  for (int v = 0; v < mesh.V.rows(); ++v) outside += mesh.V.row(v).cwiseAbs().maxCoeff() > 1.0;
+  ASSERT_GT(outside, 0);
+  ASSERT_LT(outside, 500);
+
+  std::vector<std::string> warnings;
+  const Control c = load_cage(path, &warnings, &mesh);
+  EXPECT_GT(signed_volume(c.points, c.faces), 0);
+  int outside_lines = 0, inward_lines = 0;
+  for (const auto& w : warnings) {
+    outside_lines += w.find("outside") != std::string::npos;
+    inward_lines += w.find("faces point inward") != std::string::npos;
+  }
+  EXPECT_EQ(outside_lines, 1) << ::testing::PrintToString(warnings);
+  EXPECT_EQ(inward_lines, 1);
+  EXPECT_TRUE(has_line(warnings, std::to_string(outside) + " of 500 mesh vertices lie outside"))
+      << ::testing::PrintToString(warnings);
+
+  warnings.clear();
+  load_cage(path, &warnings);
+  EXPECT_FALSE(has_line(warnings, "outside"));
+  EXPECT_TRUE(has_line(warnings, "inward"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

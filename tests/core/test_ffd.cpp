@@ -230,6 +230,26 @@ TEST(Ffd, LatticeObjRoundTripsAndNonGridIsRejected) {
           << rest.points(r, 2) << '\n';
   }
   EXPECT_THROW(cd::load_lattice((dir / "notgrid.obj").string()), cd::InvalidInput);
+
+  // The header marks a lattice file within its first five lines; a cage,
+  // a header further down or a missing file does not.
+  EXPECT_TRUE(cd::is_lattice_file(path));
+  EXPECT_FALSE(cd::is_lattice_file((dir / "noheader.obj").string()));
+  EXPECT_FALSE(cd::is_lattice_file((dir / "missing.obj").string()));
+  std::string header;
+  {
+    std::ifstream in(path);
+    std::getline(in, header);
+  }
+  ASSERT_EQ(header.rfind("# cagedeform lattice dims 2 3 4", 0), 0u) << header;
+  for (int comments : {4, 5}) {
+    const std::string p = (dir / ("late" + std::to_string(comments) + ".obj")).string();
+    std::ofstream out(p);
+    for (int i = 0; i < comments; ++i) out << "# written by hand\n";
+    out << header << "\nv 0 0 0\n";
+    out.close();
+    EXPECT_EQ(cd::is_lattice_file(p), comments < 5) << comments << " comment lines first";
+  }
   std::filesystem::remove_all(dir);
 }
 
