@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 // The editor application: the document (document.hpp), what is drawn from it
 // (Scene, MeshView), the UI state (one struct, in the polyscope style), the
 // undo history, the workers, and the frame loop pieces.
@@ -231,6 +232,17 @@ class App {
   void upload();
   void render_scene();
   void write_state_file();
+  // Reads the top-level windows ImGui drew this frame into drawn_windows_
+  // (back to front: name, x, y, width, height in window pixels) and marks the
+  // state file stale when they changed.
+  void note_drawn_windows();
+  struct DrawnWindow {
+    std::string name;
+    float rect[4];
+    bool operator==(const DrawnWindow& o) const {
+      return name == o.name && std::equal(rect, rect + 4, o.rect);
+    }
+  };
   void capture(const std::string& path);
 
   // actions (each may throw; run through act())
@@ -390,6 +402,7 @@ class App {
   std::FILE* frame_log_ = nullptr;
   long frame_index_ = 0;
   double last_state_write_ = 0.0;
+  std::vector<DrawnWindow> drawn_windows_;
   double full_scene_ms_ = 0.0;  // the last full-resolution scene's draw and present
   int redraw_frames_ = 0;                       // frames still to draw after a change without input
   long idle_waits_ = 0, busy_frames_ = 0;       // frames that slept on events / ran back to back

@@ -150,7 +150,9 @@ void App::init_imgui() {
   style.WindowBorderSize = 0.0f;
   style.FramePadding = ImVec2(6, 4);
   style.ItemSpacing = ImVec2(8, 6);
-  style.Colors[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.115f, 0.125f, 0.97f);
+  // opaque windows and popups: a window behind a dialog must not show through it
+  style.Colors[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.115f, 0.125f, 1.0f);
+  style.Colors[ImGuiCol_PopupBg].w = 1.0f;
   style.Colors[ImGuiCol_MenuBarBg] = ImVec4(0.09f, 0.095f, 0.10f, 1.0f);
   style.Colors[ImGuiCol_Header] = ImVec4(0.26f, 0.42f, 0.62f, 0.55f);
   style.ScaleAllSizes(ui_.ui_scale);
@@ -345,6 +347,7 @@ void App::frame() {
   }
 
   ImGui::Render();
+  if (!options_.state_path.empty()) note_drawn_windows();
   const std::uint64_t uploads_before = upload_count_;
   const bool state_before = state_dirty_;
   const double t_upload = glfwGetTime();

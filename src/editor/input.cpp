@@ -82,6 +82,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_Z: ui_.wireframe = !ui_.wireframe; break;
       case GLFW_KEY_V: ui_.weight_view = !ui_.weight_view; break;
       case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
+      case GLFW_KEY_F1: ui_.show_help = !ui_.show_help; state_dirty_ = true; break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
           doc_.set_points(active(), ui_.drag_before);

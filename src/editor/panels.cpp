@@ -124,6 +124,7 @@ void draw_shortcuts(UiState& ui) {
       {"1-6", "FFD, MVC, harmonic, Green, vector field, quad MVC"},
       {"Z / V", "wireframe / weight view"},
       {"F12", "screenshot"},
+      {"F1", "this window on / off"},
   };
   if (ImGui::BeginTable("##keys", 2, ImGuiTableFlags_RowBg)) {
     for (auto& r : rows) {

@@ -48,6 +48,19 @@ void App::capture(const std::string& path) {
       true);
 }
 
+// Popups and modals count as windows, tooltips and child windows do not.
+void App::note_drawn_windows() {
+  std::vector<DrawnWindow> drawn;
+  for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
+    const bool top_level = !(w->Flags & (ImGuiWindowFlags_ChildWindow | ImGuiWindowFlags_Tooltip));
+    if (top_level && w->Active && !w->Hidden) drawn.push_back({w->Name, {w->Pos.x, w->Pos.y, w->Size.x, w->Size.y}});
+  }
+  if (drawn != drawn_windows_) {
+    drawn_windows_ = std::move(drawn);
+    state_dirty_ = true;
+  }
+}
+
 void App::write_state_file() {
   nlohmann::json j;
   int wx = 0, wy = 0, ww = 0, wh = 0;
@@ -88,6 +101,11 @@ void App::write_state_file() {
   j["fields"] = {{"rotate", {ui_.rotate_deg[0], ui_.rotate_deg[1], ui_.rotate_deg[2]}},
                  {"scale", {ui_.scale[0], ui_.scale[1], ui_.scale[2]}}};
   j["browser_open"] = browser_.visible();
+  j["windows"] = nlohmann::json::array();
+  for (const DrawnWindow& w : drawn_windows_) {
+    j["windows"].push_back(w.name);
+    j["window_rects"][w.name] = {w.rect[0], w.rect[1], w.rect[2], w.rect[3]};
+  }
   j["gizmo_options"] = {{"local", ui_.local_axes}, {"pivot", ui_.pivot}, {"cursor_set", ui_.cursor_set},
                         {"cursor", {ui_.cursor.x, ui_.cursor.y, ui_.cursor.z}}};
   if (has_editable_control()) {

@@ -23,8 +23,9 @@ endif()
 add_executable(editor_tests editor_tests.cpp project_tests.cpp fixes_tests.cpp quad_tests.cpp levels_tests.cpp
   locals_tests.cpp outside_tests.cpp gizmo_tests.cpp origin_tests.cpp views_tests.cpp)
 target_include_directories(editor_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+find_package(X11 REQUIRED)  # the harness reads the screen back from Xvfb
 target_link_libraries(editor_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main
-  nlohmann_json::nlohmann_json PkgConfig::STB)
+  nlohmann_json::nlohmann_json PkgConfig::STB X11::X11)
 target_compile_definitions(editor_tests PRIVATE
   CAGEDEFORM_BIN="$<TARGET_FILE:cagedeform>"
   CAGEDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -53,7 +54,7 @@ foreach(name DrawnWithoutDiagonals ExportPosedCageKeepsTheFaces QgcBindsTheCageA
 endforeach()
 foreach(name IdleSleeps VectorFieldOnFfdPose HarmonicGridRebinds NewCageDropsOldEdits SessionInRecentFiles
              NoCageDialogChangesNothing NumpadViews ModalTransformsTyped
-             RebindReusesTheReplacedBindingsStorage)
+             RebindReusesTheReplacedBindingsStorage ShortcutsStayUnderTheFileBrowser)
   add_test(NAME editor.fixes.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Fixes.${name})

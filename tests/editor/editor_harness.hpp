@@ -22,6 +22,9 @@
 
 #include "core/io/mesh_io.hpp"
 
+#include <X11/Xlib.h>
+#include <X11/Xutil.h>
+
 namespace cd::editor_test {
 
 namespace fs = std::filesystem;
@@ -39,6 +42,27 @@ inline std::string slurp(const std::string& path) {
 inline void xdo(const std::string& args) {
   const std::string cmd = std::string(XDOTOOL) + " " + args;
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// The pixels of the screen rectangle (x, y, w, h) of the test's X display, as
+// the X server holds them (no part of the editor involved): RGB, row-major,
+// top to bottom. Empty when the display cannot be read.
+inline std::vector<unsigned char> grab_screen(int x, int y, int w, int h) {
+  std::vector<unsigned char> rgb;
+  Display* d = XOpenDisplay(nullptr);
+  if (!d) return rgb;
+  XImage* img = XGetImage(d, DefaultRootWindow(d), x, y, unsigned(w), unsigned(h), AllPlanes, ZPixmap);
+  if (img) {
+    rgb.reserve(size_t(w) * h * 3);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        const unsigned long p = XGetPixel(img, c, r);
+        rgb.insert(rgb.end(), {(unsigned char)((p >> 16) & 255), (unsigned char)((p >> 8) & 255), (unsigned char)(p & 255)});
+      }
+    XDestroyImage(img);
+  }
+  XCloseDisplay(d);
+  return rgb;
 }
 
 // The editor as a child process with its own config folder (dir/config),

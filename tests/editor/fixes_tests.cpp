@@ -1,7 +1,8 @@
 // Editor tests of what a new user met on real meshes: the frame loop sleeps
 // when nothing changes, a vector-field edit starts from an FFD pose, the
 // harmonic grid rebinds, a new cage drops the old cage's edits, a session
-// joins the recent files, and the "No cage" dialog changes nothing behind it.
+// joins the recent files, the "No cage" dialog changes nothing behind it, and
+// no window shows through the file browser.
 // The real binary under Xvfb driven through xdotool (as editor_tests.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -341,3 +342,53 @@ TEST(Fixes, RebindReusesTheReplacedBindingsStorage) {
   EXPECT_GE(s3.value("weight_matrices_reused", 0), 1);
 }
 
+
+// The shortcuts window (F1) stays under the file browser and does not show
+// through it: ImGui's display order (through the state file) puts the browser
+// on top, and the screen's pixels over the browser's lists, read from the X
+// server, are the same with the shortcuts open behind it as without them.
+TEST(Fixes, ShortcutsStayUnderTheFileBrowser) {
+  const fs::path dir = workdir("shortcuts");
+  Editor ed(dir, {});
+  settled_default_scene(ed);
+  auto has = [](const json& s, const std::string& name) {
+    for (const auto& w : s.value("windows", json::array()))
+      if (w.get<std::string>() == name) return true;
+    return false;
+  };
+  // the browser opened over what is on screen now: the pixels of its upper
+  // part (its title, the folder and the lists; not the name field's caret)
+  auto browser_pixels = [&](json* out) {
+    xdo("mousemove 20 790");
+    xdo("key ctrl+o");
+    ed.wait_for([&](const json& s) { return has(s, "File browser"); }, 10s, "the file browser");
+    std::this_thread::sleep_for(800ms);
+    const json s = ed.state();
+    *out = s;
+    const auto r = s["window_rects"]["File browser"];
+    auto [x, y] = ed.screen(s, r[0].get<double>(), r[1].get<double>());
+    const int w = int(r[2].get<double>()), h = int(r[3].get<double>()) - 110;
+    auto px = grab_screen(x, y, w, h);
+    xdo("key Escape");
+    ed.wait_for([&](const json& t) { return !has(t, "File browser"); }, 10s, "the browser closed");
+    return px;
+  };
+  json without, with;
+  const auto clean = browser_pixels(&without);
+  ASSERT_FALSE(clean.empty()) << "the X display cannot be read";
+  xdo("key F1");
+  ed.wait_for([&](const json& s) { return has(s, "Shortcuts"); }, 10s, "the shortcuts window");
+  const auto over = browser_pixels(&with);
+  const auto windows = with.value("windows", json::array());
+  ASSERT_FALSE(windows.empty());
+  EXPECT_EQ(windows.back().get<std::string>(), "File browser") << "drawn above the browser: " << windows.dump();
+  ASSERT_TRUE(has(with, "Shortcuts")) << windows.dump();
+  ASSERT_EQ(with["window_rects"]["File browser"], without["window_rects"]["File browser"]);
+  ASSERT_EQ(over.size(), clean.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < over.size(); i += 3)
+    differ += over[i] != clean[i] || over[i + 1] != clean[i + 1] || over[i + 2] != clean[i + 2];
+  EXPECT_EQ(differ, 0u) << "pixels of the browser that change with the shortcuts window behind it, of "
+                        << over.size() / 3;
+  ed.wait_for([&](const json& s) { return has(s, "Shortcuts"); }, 10s, "the shortcuts window back");
+}
