@@ -304,9 +304,6 @@ class App {
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
   void push_edit(const MatrixX3d& before, std::string label);
   void push_history(Edit e);  // history_.push, and the state file is rewritten
-  // The control e moved (Cage, Lattice, Parent, Local) set to e's before
-  // (after, on redo) points; false when e is stale (another version or size).
-  bool apply_pose_edit(const Edit& e, bool redo);
   void undo();
   void redo();
   void frame_selection(bool all);
@@ -512,7 +509,7 @@ class App {
   // ---- local cages (local_cages.cpp, local_cages_ui.cpp)
   LocalsUi lc_;
   bool local_editing() const {
-    return lc_.active >= 0 && lc_.active < static_cast<int>(lc_.cages.size()) && doc_.cage.valid() &&
+    return lc_.active >= 0 && lc_.active < static_cast<int>(doc_.locals.size()) && doc_.cage.valid() &&
            doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField;
   }
   std::string stack_key() const;    // what the stack's binding depends on; empty: no local cage in use
@@ -530,7 +527,6 @@ class App {
   void add_local_cage(const std::string& path);
   void remove_local_cage(int i);
   void set_local_active(int i);                   // -1: the fine or coarse cage
-  ControlState* edit_target(const Edit& e);       // the control an edit belongs to; null when stale
   void shift_local_history(const LocalCage& c, const MatrixX3d& delta);
 };
 

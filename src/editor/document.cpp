@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "core/cage.hpp"
+#include "core/lattice.hpp"
 
 namespace cd::editor {
 
@@ -67,6 +68,14 @@ std::vector<std::pair<int, int>> triangle_cage_edges(const MatrixX3d& V, const M
 
 bool same_points(const MatrixX3d& a, const MatrixX3d& b) { return a.rows() == b.rows() && a == b; }
 
+// field = v; false, and no change, when it already is v.
+template <class T>
+bool assign(T& field, const T& v) {
+  if (field == v) return false;
+  field = v;
+  return true;
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> cage_edges(const Control& cage) {
@@ -78,8 +87,59 @@ void Document::set_mesh(std::shared_ptr<const Mesh> m, std::string name) {
   mesh_name = std::move(name);
   cage = ControlState{};
   lattice = ControlState{};
+  locals.clear();
   vf_strokes.clear();
   touch();
+}
+
+int Document::add_local(std::shared_ptr<const Control> rest, SessionCage meta) {
+  LocalCage c;
+  c.state.rest = std::move(rest);
+  c.state.posed = c.state.rest->points;
+  if (meta.posed_points.rows() == c.state.size()) c.state.posed = meta.posed_points;
+  c.state.edges =
+      c.state.rest->is_lattice() ? lattice_edges(*c.state.rest->lattice) : polygon_edges(*c.state.rest);
+  c.state.selected.assign(c.state.size(), 0);
+  c.state.version = ++local_serial_;
+  c.state.source = meta.path;
+  c.applied = MatrixX3d::Zero(c.state.size(), 3);
+  c.meta = std::move(meta);
+  locals.push_back(std::move(c));
+  touch();
+  return static_cast<int>(locals.size()) - 1;
+}
+
+void Document::remove_local(int i) {
+  if (i < 0 || i >= static_cast<int>(locals.size())) return;
+  locals.erase(locals.begin() + i);
+  touch();
+}
+
+void Document::clear_locals() {
+  if (locals.empty()) return;
+  locals.clear();
+  touch();
+}
+
+bool Document::set_local_falloff(int i, double f) {
+  if (i < 0 || i >= static_cast<int>(locals.size())) return false;
+  return assign(locals[i].meta.falloff, f) && bumped(true);
+}
+
+MatrixX3d Document::follow_coarse(int i, const MatrixX3d& from_coarse) {
+  LocalCage& c = locals.at(i);
+  if (from_coarse.rows() != c.state.size()) return MatrixX3d::Zero(c.state.size(), 3);
+  const MatrixX3d delta = from_coarse - c.applied;
+  if (delta.cwiseAbs().maxCoeff() == 0.0) return delta;
+  set_points(c.state, c.state.posed + delta);
+  c.applied = from_coarse;
+  return delta;
+}
+
+LocalCage* Document::local(std::uint64_t version) {
+  for (LocalCage& c : locals)
+    if (c.state.version == version) return &c;
+  return nullptr;
 }
 
 void Document::set_control(Which w, std::shared_ptr<const Control> rest, std::vector<std::pair<int, int>> edges,
@@ -143,15 +203,6 @@ bool Document::set_interpolation(Interpolation i) {
   return true;
 }
 
-namespace {
-// field = v; false, and no change, when it already is v.
-template <class T>
-bool assign(T& field, const T& v) {
-  if (field == v) return false;
-  field = v;
-  return true;
-}
-}  // namespace
 
 bool Document::set_mode(Mode m) { return assign(mode, m) && bumped(true); }
 bool Document::set_grid(int cells) { return assign(grid, cells) && bumped(false); }
@@ -173,6 +224,13 @@ bool Document::apply(const Edit& e, bool redo) {
       const MatrixX3d& p = redo ? e.after : e.before;
       if (e.version != c.version || p.rows() != c.posed.rows()) return false;
       if (!set_pose(e.which, p)) touch();  // the edit applied; the state it names is the same
+      return true;
+    }
+    case Which::Local: {
+      LocalCage* c = local(e.version);
+      const MatrixX3d& p = redo ? e.after : e.before;
+      if (!c || p.rows() != c->state.size()) return false;
+      if (!set_points(c->state, p)) touch();
       return true;
     }
     case Which::Keys: {

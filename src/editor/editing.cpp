@@ -28,11 +28,11 @@ namespace fs = std::filesystem;
 // In vector-field mode, the control under the strokes (the lattice when they
 // sit on an FFD pose), so the base the strokes start from is that pose.
 ControlState& App::active() {
-  if (local_editing()) return lc_.cages[lc_.active].state;
+  if (local_editing()) return doc_.locals[lc_.active].state;
   return parent_editing() ? doc_.parent : bound_control();
 }
 const ControlState& App::active() const {
-  if (local_editing()) return lc_.cages[lc_.active].state;
+  if (local_editing()) return doc_.locals[lc_.active].state;
   return parent_editing() ? doc_.parent : bound_control();
 }
 
@@ -105,15 +105,6 @@ void App::push_history(Edit e) {
   state_dirty_ = true;
 }
 
-bool App::apply_pose_edit(const Edit& e, bool redo) {
-  if (e.which != Which::Local) return doc_.apply(e, redo);
-  ControlState* c = edit_target(e);
-  const MatrixX3d& p = redo ? e.after : e.before;
-  if (!c || c->posed.rows() != p.rows()) return false;
-  doc_.set_points(*c, p);
-  return true;
-}
-
 void App::undo() {
   while (auto taken = history_.take_undo()) {
     Edit e = std::move(*taken);
@@ -138,7 +129,7 @@ void App::undo() {
       history_.undone(std::move(e));
       return;
     }
-    if (!apply_pose_edit(e, false)) continue;  // stale
+    if (!doc_.apply(e, false)) continue;  // stale
     history_.undone(std::move(e));
     state_dirty_ = true;
     return;
@@ -169,7 +160,7 @@ void App::redo() {
       history_.redone(std::move(e));
       return;
     }
-    if (!apply_pose_edit(e, true)) continue;  // stale
+    if (!doc_.apply(e, true)) continue;  // stale
     history_.redone(std::move(e));
     state_dirty_ = true;
     return;
@@ -193,7 +184,7 @@ App::DocSnapshot App::take_snapshot() const {
   s.redo = history_.redo_size();
   s.undo_back = history_.can_undo() ? static_cast<const void*>(history_.undo_back()->after.data()) : nullptr;
   s.track_edits = track_edits_;
-  for (const LocalCage& c : lc_.cages) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
+  for (const LocalCage& c : doc_.locals) s.locals += std::to_string(c.state.version) + ':' + std::to_string(c.meta.falloff) + ' ';
   return s;
 }
 

@@ -26,33 +26,18 @@ MatrixX3d own_pose(const ControlState& c, const MatrixX3d& applied) {
   return c.posed;
 }
 
-LocalCage make_local(std::shared_ptr<const Control> rest, SessionCage meta, std::uint64_t version) {
-  LocalCage c;
-  c.state.rest = std::move(rest);
-  c.state.posed = c.state.rest->points;
-  if (meta.posed_points.rows() == c.state.size()) c.state.posed = meta.posed_points;
-  c.state.edges =
-      c.state.rest->is_lattice() ? lattice_edges(*c.state.rest->lattice) : polygon_edges(*c.state.rest);
-  c.state.selected.assign(c.state.size(), 0);
-  c.state.version = version;
-  c.state.source = meta.path;
-  c.applied = MatrixX3d::Zero(c.state.size(), 3);
-  c.meta = std::move(meta);
-  return c;
-}
-
 }  // namespace
 
 std::string App::stack_key() const {
   // in vector-field mode: the cage mode under the strokes
   const Mode m = doc_.mode == Mode::VectorField ? vf_under_ : doc_.mode;
-  if (lc_.cages.empty() || !doc_.mesh || !doc_.cage.valid() || m == Mode::Ffd || m == Mode::VectorField)
+  if (doc_.locals.empty() || !doc_.mesh || !doc_.cage.valid() || m == Mode::Ffd || m == Mode::VectorField)
     return "";
   std::ostringstream k;
   k << static_cast<const void*>(doc_.mesh.get()) << ' ' << doc_.cage.version << ' ' << mode_info(m).method
     << ' ' << doc_.grid << ' ' << doc_.basis << ' ' << lv_.kept_falloff;
   if (doc_.parent.valid()) k << " p" << doc_.parent.version << ' ' << lv_.parent_method;
-  for (const LocalCage& c : lc_.cages)
+  for (const LocalCage& c : doc_.locals)
     k << " l" << c.state.version << ' ' << c.meta.method << ' ' << c.meta.falloff << ' ' << c.meta.bind_options.grid
       << ' ' << c.meta.bind_options.basis;
   return k.str();
@@ -90,7 +75,7 @@ CageStack App::current_stack() const {
   m.posed = own_pose(doc_.cage, applied ? lv_.applied : MatrixX3d());
   m.falloff = lv_.kept_falloff;
   level.push_back(std::move(m));
-  for (const LocalCage& c : lc_.cages) {
+  for (const LocalCage& c : doc_.locals) {
     StackCage l;
     l.name = fs::path(c.meta.path).filename().string();
     l.method = method(c.meta.method);
@@ -152,14 +137,11 @@ void App::locals_frame() {
   // each local cage as drawn: rest + the coarse displacement of its rest points + its own edit
   const CageStack stack = current_stack();
   const auto disp = cage_displacements(*lc_.binding, stack);
-  for (std::size_t i = 0; i < lc_.cages.size(); ++i) {
-    LocalCage& c = lc_.cages[i];
+  for (std::size_t i = 0; i < doc_.locals.size(); ++i) {
     const MatrixX3d from_coarse = disp.back()[i + 1] - stack.levels.back()[i + 1].own_edit();
-    const MatrixX3d delta = from_coarse - c.applied;
+    const MatrixX3d delta = doc_.follow_coarse(static_cast<int>(i), from_coarse);
     if (delta.cwiseAbs().maxCoeff() == 0.0) continue;
-    doc_.set_points(c.state, c.state.posed + delta);
-    c.applied = from_coarse;
-    shift_local_history(c, delta);
+    shift_local_history(doc_.locals[i], delta);
     lc_.lines_dirty = true;
   }
   state_dirty_ = true;
@@ -173,18 +155,8 @@ void App::shift_local_history(const LocalCage& c, const MatrixX3d& delta) {
   });
 }
 
-ControlState* App::edit_target(const Edit& e) {
-  if (e.which == Which::Local) {
-    for (LocalCage& c : lc_.cages)
-      if (c.state.version == e.version) return &c.state;
-    return nullptr;
-  }
-  ControlState& c = control(e.which);
-  return e.version == c.version ? &c : nullptr;
-}
-
 void App::set_local_active(int i) {
-  if (i >= static_cast<int>(lc_.cages.size())) i = -1;
+  if (i >= static_cast<int>(doc_.locals.size())) i = -1;
   if (i == lc_.active) return;
   lc_.active = i;
   if (i >= 0) lv_.parent_active = false;
@@ -205,21 +177,18 @@ void App::add_local_cage(const std::string& path) {
   meta.method = mode_info(doc_.mode).method;
   meta.falloff = 0.1;
   meta.rest_points = rest->points;
-  lc_.cages.push_back(make_local(rest, std::move(meta), ++lc_.serial));
-  doc_.local_cages_changed();
-  set_local_active(static_cast<int>(lc_.cages.size()) - 1);
+  set_local_active(doc_.add_local(rest, std::move(meta)));
   lc_.lines_dirty = true;
   notify("Local cage " + fs::path(path).filename().string() +
          ": it moves the mesh inside it, blended out towards its surface (falloff in the Levels panel).");
 }
 
 void App::remove_local_cage(int i) {
-  if (i < 0 || i >= static_cast<int>(lc_.cages.size())) return;
-  const std::uint64_t v = lc_.cages[i].state.version;
+  if (i < 0 || i >= static_cast<int>(doc_.locals.size())) return;
+  const std::uint64_t v = doc_.locals[i].state.version;
   const auto stale = [v](const Edit& e) { return e.which == Which::Local && e.version == v; };
   history_.erase_if(stale);
-  lc_.cages.erase(lc_.cages.begin() + i);
-  doc_.local_cages_changed();
+  doc_.remove_local(i);
   lc_.active = -1;
   lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
 }
@@ -227,7 +196,7 @@ void App::remove_local_cage(int i) {
 void App::locals_to_session(Session& s) const {
   s.local_cages.clear();
   if (s.control_kind != "cage") return;
-  for (const LocalCage& c : lc_.cages) {
+  for (const LocalCage& c : doc_.locals) {
     SessionCage sc = c.meta;
     sc.rest_points = c.state.rest->points;
     sc.posed_points = own_pose(c.state, c.applied);
@@ -239,7 +208,7 @@ void App::locals_apply_session(const Session& s) {
   const auto local = [](const Edit& e) { return e.which == Which::Local; };
   history_.erase_if(local);
   lc_.binder.cancel();
-  lc_.cages.clear();
+  doc_.clear_locals();
   lc_.active = -1;
   lc_.binding.reset();
   ++lc_.binding_serial;
@@ -253,7 +222,7 @@ void App::locals_apply_session(const Session& s) {
       if (!d) throw InvalidInput("the local cage " + sc.path + " uses the method " + sc.method + ", not in this build.");
       auto rest = std::make_shared<Control>(
           session_detail::load_session_control(sc.path, sc.kind, *d, sc.rest_points, sc.rest_edited));
-      lc_.cages.push_back(make_local(rest, sc, ++lc_.serial));
+      doc_.add_local(rest, sc);
     } catch (const std::exception& e) {
       notify(std::string(e.what()) + " The session is saved without this local cage.", true);
     }

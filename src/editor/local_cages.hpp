@@ -18,19 +18,9 @@
 
 namespace cd::editor {
 
-struct LocalCage {
-  // rest, the points as drawn (rest + the coarse level's displacement of the
-  // rest points + the cage's own edit), edges, selection; version names the
-  // cage in the history (Which::Local edits)
-  ControlState state;
-  SessionCage meta;   // path, kind, method, bind options, falloff, rest_edited: as saved
-  MatrixX3d applied;  // #C by 3: the coarse level's displacement now in state.posed
-};
-
 struct LocalsUi {
-  std::vector<LocalCage> cages;
+  // the cages themselves are the document's (Document::locals)
   int active = -1;  // the local cage the gizmo edits; -1: none (the fine or the coarse cage)
-  std::uint64_t serial = 0;  // versions of local cages, never reused
   // the stack's binding and what it was computed for (App::stack_key)
   Task<StackBinding> binder;
   std::shared_ptr<const StackBinding> binding;
@@ -40,7 +30,7 @@ struct LocalsUi {
   bool lines_dirty = true;
   std::vector<float> lines_seen;  // the lines last uploaded
   float row_centres[8][2] = {};
-  float add_button[2] = {0, 0};  // centre of "Add local cage..." (window pixels; tests)  // centres of the selector's rows (window pixels; tests): fine, then local cages
+  float add_button[2] = {0, 0};  // centre of "Add local cage..." (window pixels; tests)
 };
 
 }  // namespace cd::editor

@@ -76,7 +76,7 @@ void App::vf_update_base() {
     key.version = c.version;
     key.posed = c.posed;
     if (stacked)
-      for (const LocalCage& l : lc_.cages) {
+      for (const LocalCage& l : doc_.locals) {
         key.posed.conservativeResize(key.posed.rows() + l.state.size(), 3);
         key.posed.bottomRows(l.state.size()) = l.state.posed;
       }

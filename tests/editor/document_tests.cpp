@@ -213,6 +213,92 @@ TEST(Document, PosesOfLocalCagesAndKeptPosesAreChangesOfTheShape) {
   EXPECT_EQ(d.cage.num_selected(), 0);
 }
 
+// Local cages are the document's: adding, removing, a new falloff and
+// following the coarse level each bump the revision and the shape serial
+// once; a version is never given twice, so an edit of a removed local cage
+// does not apply to the one added after it; a session's own pose is kept;
+// a new mesh drops them.
+TEST(Document, LocalCagesAreTheDocumentsAndTheirEditsFollowTheirVersion) {
+  Document d = full_document();
+  cd::SessionCage meta;
+  meta.path = "hand.obj";
+  meta.falloff = 0.1;
+  std::uint64_t r = d.revision(), s = d.shape_serial();
+  const int a = d.add_local(box(1), meta);
+  EXPECT_EQ(a, 0);
+  EXPECT_EQ(d.revision(), r + 1);
+  EXPECT_EQ(d.shape_serial(), s + 1);
+  EXPECT_EQ(d.locals[0].state.posed, box(1)->points);  // at rest
+  EXPECT_EQ(d.locals[0].state.num_selected(), 0);
+  EXPECT_EQ(d.locals[0].state.edges.size(), 12u);  // a box of 1 cell: its 12 edges, no diagonals
+  EXPECT_EQ(d.locals[0].applied, MatrixX3d::Zero(8, 3));
+  cd::SessionCage saved = meta;
+  saved.posed_points = moved(box(1)->points, 0.3);
+  const int b = d.add_local(box(1), saved);
+  EXPECT_EQ(b, 1);
+  EXPECT_EQ(d.locals[1].state.posed, saved.posed_points);  // the session's own pose
+  const std::uint64_t va = d.locals[0].state.version, vb = d.locals[1].state.version;
+  EXPECT_NE(va, vb);
+
+  // an edit of the first, kept while the second moves on
+  const MatrixX3d before = d.locals[0].state.posed, after = moved(before, 0.5);
+  ASSERT_TRUE(d.set_points(d.locals[0].state, after));
+  const Edit e{Which::Local, va, before, after, "move", nullptr, nullptr, nullptr, nullptr};
+  EXPECT_TRUE(d.apply(e, false));
+  EXPECT_EQ(d.locals[0].state.posed, before);
+  EXPECT_TRUE(d.apply(e, true));
+  EXPECT_EQ(d.locals[0].state.posed, after);
+
+  r = d.revision();
+  s = d.shape_serial();
+  EXPECT_FALSE(d.set_local_falloff(0, 0.1));  // the falloff it has
+  EXPECT_FALSE(d.set_local_falloff(5, 0.3));  // no such cage
+  EXPECT_EQ(d.revision(), r);
+  EXPECT_TRUE(d.set_local_falloff(0, 0.25));
+  EXPECT_EQ(d.locals[0].meta.falloff, 0.25);
+  EXPECT_EQ(d.revision(), r + 1);
+  EXPECT_EQ(d.shape_serial(), s + 1);
+
+  // following the coarse level moves the drawn points by the change of what it put there
+  const MatrixX3d coarse = MatrixX3d::Constant(8, 3, 0.01);
+  const MatrixX3d drawn = d.locals[1].state.posed;
+  r = d.revision();
+  const MatrixX3d delta = d.follow_coarse(1, coarse);
+  EXPECT_EQ(delta, coarse);
+  EXPECT_EQ(d.locals[1].state.posed, drawn + coarse);
+  EXPECT_EQ(d.locals[1].applied, coarse);
+  EXPECT_EQ(d.revision(), r + 1);
+  EXPECT_EQ(d.follow_coarse(1, coarse), MatrixX3d::Zero(8, 3));  // nothing new
+  EXPECT_EQ(d.revision(), r + 1);
+
+  // removed: its edits no longer apply, not even to a cage added after it
+  r = d.revision();
+  d.remove_local(0);
+  d.remove_local(7);  // no such cage: no change
+  EXPECT_EQ(d.revision(), r + 1);
+  ASSERT_EQ(d.locals.size(), 1u);
+  EXPECT_EQ(d.locals[0].state.version, vb);
+  d.add_local(box(1), meta);
+  EXPECT_NE(d.locals[1].state.version, va);
+  EXPECT_NE(d.locals[1].state.version, vb);
+  const MatrixX3d kept = d.locals[1].state.posed;
+  r = d.revision();
+  EXPECT_FALSE(d.apply(e, false));
+  EXPECT_EQ(d.locals[1].state.posed, kept);
+  EXPECT_EQ(d.revision(), r);
+  EXPECT_EQ(d.local(va), nullptr);
+  EXPECT_EQ(d.local(vb), &d.locals[0]);
+
+  d.clear_locals();
+  EXPECT_TRUE(d.locals.empty());
+  EXPECT_EQ(d.revision(), r + 1);
+  d.clear_locals();
+  EXPECT_EQ(d.revision(), r + 1);
+  d.add_local(box(1), meta);
+  d.set_mesh(mesh(), "other.obj");
+  EXPECT_TRUE(d.locals.empty());
+}
+
 TEST(Document, EditsOfAReplacedControlDoNotApply) {
   Document d = full_document();
   auto e = d.pose_edit(Which::Lattice, moved(d.lattice.posed, 1.0), "move");
