@@ -98,10 +98,7 @@ void App::open_pose(const std::string& path) {
     throw InvalidInput(path + " has " + std::to_string(V.rows()) + " vertices but the " +
                        (c.rest->is_lattice() ? "lattice" : "cage") + " has " + std::to_string(c.size()) +
                        "; a pose is the same cage or lattice with its points moved.");
-  const MatrixX3d before = c.posed;
-  doc_.set_points(c, V);
-  push_edit(before, "Load pose");
-  state_dirty_ = true;
+  set_pose_as_edit(V, "Load pose");
   notify("Posed the " + std::string(c.rest->is_lattice() ? "lattice" : "cage") + " from " +
          fs::path(path).filename().string());
   config_.add_recent(path);

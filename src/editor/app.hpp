@@ -38,6 +38,7 @@
 #include "editor/history.hpp"
 #include "editor/mesh_view.hpp"
 #include "editor/modal_transform.hpp"
+#include "editor/pose_edit.hpp"
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
 #include "editor/outside_view.hpp"
@@ -130,7 +131,6 @@ struct UiState {
   glm::dvec2 drag_start{0.0}, last_mouse{0.0};
   glm::dvec3 gizmo_centre{0.0};
   GizmoPart hovered = GizmoPart::None;
-  MatrixX3d drag_before;
   int click_modifiers = 0;  // 1 shift, 2 ctrl
 
   std::string error_message;  // shown in a modal
@@ -301,8 +301,16 @@ class App {
   void draw_cursor();
   void select_all(bool on);
   void selection_changed();
+  // The pose edit in progress previews T (about centre) applied to base's
+  // selected points, with the soft selection's weights and the mirror.
   void apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre);
-  void push_edit(const MatrixX3d& before, std::string label);
+  // Every change of a control's points goes through pose_edit_: begin on the
+  // control being edited, previews, then commit as one edit (or cancel).
+  void begin_pose_edit();
+  void commit_pose_edit(std::string label);
+  void cancel_pose_edit();
+  // A one-step pose edit of the control being edited: its points become posed.
+  void set_pose_as_edit(const MatrixX3d& posed, std::string label);
   void push_history(Edit e);  // history_.push, and the state file is rewritten
   void undo();
   void redo();
@@ -362,6 +370,7 @@ class App {
   // Rz Ry Rx) and scale, so "Apply rotate + scale" repeats the last one.
   void show_in_fields(const GizmoTransform& T);
   ModalTransform modal_;
+  PoseEdit pose_edit_;
   bool modal_dirty_ = false;
   void start_layering();
   void poll_layering();

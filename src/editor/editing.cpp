@@ -62,7 +62,9 @@ void App::select_all(bool on) {
 }
 
 void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const glm::dvec3& centre) {
-  auto& c = active();
+  const ControlState* held = pose_edit_.target(doc_);
+  if (!held || base.rows() != held->size()) return;
+  const ControlState& c = *held;
   std::vector<int> sel;
   for (int i = 0; i < c.size(); ++i)
     if (c.selected[i]) sel.push_back(i);
@@ -90,14 +92,28 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
                                             mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
     mirror_edit(P, map, edited);
   }
-  doc_.set_points(c, P);
+  pose_edit_.preview(doc_, P);
   state_dirty_ = true;
 }
 
-void App::push_edit(const MatrixX3d& before, std::string label) {
-  auto& c = active();
-  if (before.rows() == c.posed.rows() && before == c.posed) return;
-  push_history({active_which(), c.version, before, c.posed, std::move(label), nullptr, nullptr, nullptr, nullptr});
+void App::begin_pose_edit() {
+  pose_edit_.begin(doc_, active_which(), local_editing() ? active().version : 0);
+}
+
+void App::commit_pose_edit(std::string label) {
+  pose_edit_.commit(doc_, history_, std::move(label));
+  state_dirty_ = true;
+}
+
+void App::cancel_pose_edit() {
+  pose_edit_.cancel(doc_);
+  state_dirty_ = true;
+}
+
+void App::set_pose_as_edit(const MatrixX3d& posed, std::string label) {
+  begin_pose_edit();
+  pose_edit_.preview(doc_, posed);
+  commit_pose_edit(std::move(label));
 }
 
 void App::push_history(Edit e) {

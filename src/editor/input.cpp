@@ -85,7 +85,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_F1: ui_.show_help = !ui_.show_help; state_dirty_ = true; break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
-          doc_.set_points(active(), ui_.drag_before);
+          cancel_pose_edit();
           gizmo_.end_drag();
           ui_.drag = UiState::Drag::None;
         } else if (bind_.running()) {
@@ -126,7 +126,7 @@ void App::handle_viewport_input() {
       case UiState::Drag::Dolly: camera_.dolly((d.x - d.y) * 0.02); state_dirty_ = true; break;
       case UiState::Drag::Gizmo: {
         const GizmoTransform T = gizmo_.drag(camera_, vp, m, io.KeyCtrl);
-        apply_transform(ui_.drag_before, T, ui_.gizmo_centre);
+        apply_transform(pose_edit_.before(), T, ui_.gizmo_centre);
         show_in_fields(T);
         break;
       }
@@ -144,7 +144,7 @@ void App::handle_viewport_input() {
       if (ui_.drag == UiState::Drag::Gizmo) {
         gizmo_.end_drag();
         const char* names[] = {"Move", "Rotate", "Scale"};
-        push_edit(ui_.drag_before, names[int(gizmo_.mode)]);
+        commit_pose_edit(names[int(gizmo_.mode)]);
       } else if (ui_.drag == UiState::Drag::Click || ui_.drag == UiState::Drag::Box) {
         // pick: nearest point within 10 px (closest to the eye on ties); box: all inside
         const bool shift = ui_.click_modifiers & 1, ctrl = ui_.click_modifiers & 2;
@@ -201,7 +201,7 @@ void App::handle_viewport_input() {
     } else if (ui_.hovered != GizmoPart::None) {
       start(UiState::Drag::Gizmo);
       ui_.gizmo_centre = pivot_point();
-      ui_.drag_before = c.posed;
+      begin_pose_edit();
       gizmo_.begin_drag(ui_.hovered, camera_, vp, ui_.gizmo_centre, m);
     } else {
       start(UiState::Drag::Click);

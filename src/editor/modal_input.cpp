@@ -21,8 +21,8 @@ bool App::modal_begin(int glfw_key) {
   m.centre = pivot_point();
   m.gizmo_local = ui_.local_axes;
   m.local_frame = selection_frame();
-  m.before = active().posed;
   modal_ = std::move(m);
+  begin_pose_edit();
   state_dirty_ = true;
   return true;
 }
@@ -51,7 +51,7 @@ void App::modal_update() {
   if (modal_dirty_ || io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
     modal_dirty_ = false;
     const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, m);
-    apply_transform(modal_.before, T, modal_.centre);
+    apply_transform(pose_edit_.before(), T, modal_.centre);
     show_in_fields(T);
   }
   const std::string text = modal_.describe(modal_transform(modal_, camera_, ui_.viewport, m));
@@ -84,16 +84,15 @@ void App::show_in_fields(const GizmoTransform& T) {
 void App::modal_end(bool confirm) {
   if (!modal_.active()) return;
   const char* names[] = {"", "Move", "Rotate", "Scale"};
-  auto& c = active();
   if (confirm) {
     // the keys typed in this frame count (Enter may arrive with the last digit)
     const ImVec2 p = ImGui::GetIO().MousePos;
     const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, glm::dvec2(p.x, p.y));
-    apply_transform(modal_.before, T, modal_.centre);
+    apply_transform(pose_edit_.before(), T, modal_.centre);
     show_in_fields(T);
-    push_edit(modal_.before, names[int(modal_.kind)]);
+    commit_pose_edit(names[int(modal_.kind)]);
   } else {
-    doc_.set_points(c, modal_.before);
+    cancel_pose_edit();
   }
   modal_ = ModalTransform{};
   state_dirty_ = true;

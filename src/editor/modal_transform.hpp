@@ -25,7 +25,6 @@ struct ModalTransform {
   std::string typed;       // the number typed so far ("" : the mouse decides)
   glm::dvec2 start_mouse{0.0};
   glm::dvec3 centre{0.0};  // the pivot: the selection's centre when it began
-  MatrixX3d before;        // #C by 3: the posed points when it began
 
   bool active() const { return kind != Kind::None; }
   // The unit world vector of the axis lock; needs axis >= 0.

@@ -41,7 +41,9 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   auto rest = std::make_shared<Control>(*c.rest);
   rest->points = points;
   const bool followed = lv_.fine_version == c.version;
+  const std::uint64_t old_version = c.version;
   doc_.set_control(Which::Cage, rest, c.edges, c.source, true);  // the pose, the selection and the edges stay
+  pose_edit_.follow_version(Which::Cage, old_version, c.version);  // a drag in rest mode goes on
   if (followed) lv_.fine_version = c.version;  // the coarse displacement in the drawn points stays
   lv_.rest_edited = true;
   if (binding && binding->num_controls == c.size() && same(binding->rest.points, points)) {

@@ -56,8 +56,8 @@ void App::draw_falloff() {
     if (c.selected[i]) sel.push_back(i);
   if (sel.empty()) return;
   // the weights the edit uses: from where the drag started
-  const bool dragging = ui_.drag == UiState::Drag::Gizmo && ui_.drag_before.rows() == c.size();
-  const MatrixX3d& base = dragging ? ui_.drag_before : c.posed;
+  const bool dragging = ui_.drag == UiState::Drag::Gizmo && pose_edit_.active() && pose_edit_.before().rows() == c.size();
+  const MatrixX3d& base = dragging ? pose_edit_.before() : c.posed;
   const Eigen::VectorXd w = soft_selection_weights(base, sel, ui_.soft_radius, static_cast<Falloff>(ui_.falloff));
   const Viewport& vp = ui_.viewport;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();

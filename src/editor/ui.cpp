@@ -83,9 +83,7 @@ void App::draw_menu() {
     ImGui::Separator();
     if (ImGui::MenuItem("Reset pose", nullptr, false, has_editable_control())) {
       auto& c = active();
-      const MatrixX3d before = c.posed;
-      doc_.set_points(c, c.rest->points);
-      push_edit(before, "Reset pose");
+      set_pose_as_edit(c.rest->points, "Reset pose");
     }
     ImGui::EndMenu();
   }
@@ -204,19 +202,18 @@ void App::draw_side_panel() {
       float pos[3] = {float(centre.x), float(centre.y), float(centre.z)};
       ImGui::SetNextItemWidth(-70);
       if (ImGui::DragFloat3(c.num_selected() == 1 ? "position" : "centre", pos, float(camera_.scene_radius * 0.002), 0, 0, "%.4f")) {
-        if (!ImGui::IsItemActivated() && ui_.drag_before.rows() != c.size()) ui_.drag_before = c.posed;
+        if (!pose_edit_.active()) begin_pose_edit();
         GizmoTransform T;
         T.translation = glm::dvec3(pos[0], pos[1], pos[2]) - centre;
         apply_transform(c.posed, T, centre);
       }
-      if (ImGui::IsItemActivated()) ui_.drag_before = c.posed;
-      if (ImGui::IsItemDeactivatedAfterEdit()) push_edit(ui_.drag_before, "Move");
+      if (ImGui::IsItemDeactivatedAfterEdit()) commit_pose_edit("Move");
       ImGui::SetNextItemWidth(-70);
       ImGui::InputFloat3("rotate", ui_.rotate_deg, "%.1f");
       ImGui::SetNextItemWidth(-70);
       ImGui::InputFloat3("scale", ui_.scale, "%.3f");
       if (ImGui::Button("Apply rotate + scale")) {
-        const MatrixX3d before = c.posed;
+        begin_pose_edit();
         glm::dmat4 R(1.0);
         R = glm::rotate(R, glm::radians(double(ui_.rotate_deg[2])), glm::dvec3(0, 0, 1));
         R = glm::rotate(R, glm::radians(double(ui_.rotate_deg[1])), glm::dvec3(0, 1, 0));
@@ -224,8 +221,8 @@ void App::draw_side_panel() {
         GizmoTransform T;
         T.linear = glm::dmat3(R) * glm::dmat3(glm::dvec3(ui_.scale[0], 0, 0), glm::dvec3(0, ui_.scale[1], 0),
                                               glm::dvec3(0, 0, ui_.scale[2]));
-        apply_transform(before, T, pivot_point());
-        push_edit(before, "Rotate/scale");
+        apply_transform(pose_edit_.before(), T, pivot_point());
+        commit_pose_edit("Rotate/scale");
       }
     } else {
       ImGui::TextWrapped("Click a point, Shift-click to add, Ctrl-click to toggle, drag a box on empty space, A for all.");

@@ -339,7 +339,7 @@ void App::vf_draw_panel() {
     ImGui::TextWrapped("%d stroke%s on the undeformed mesh", n, n == 1 ? "" : "s");
   ImGui::BeginDisabled(n == 0);
   if (ImGui::Button("Remove the strokes") && doc_.mesh) {
-    history_.push({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
+    push_history({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
                    std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes),
                    std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
     vf_set_strokes({}, &scene_.vf_base);

@@ -3,13 +3,13 @@
 # starts the editor, watches its --state-file snapshots and its output files.
 
 # The editor's model without GL (history, document, when to deform, which control buffers to send,
-# the scene loader, the scene resolution):
+# the scene loader, the scene resolution, the pose edit):
 # plain unit tests; no GL is linked.
 add_executable(editor_model_tests history_tests.cpp document_tests.cpp deform_step_tests.cpp
-  control_uploads_tests.cpp scene_resolution_tests.cpp scene_load_tests.cpp
+  control_uploads_tests.cpp scene_resolution_tests.cpp scene_load_tests.cpp pose_edit_tests.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/deform_step.cpp ${CMAKE_SOURCE_DIR}/src/editor/bind_service.cpp
-  ${CMAKE_SOURCE_DIR}/src/editor/scene_load.cpp)
+  ${CMAKE_SOURCE_DIR}/src/editor/scene_load.cpp ${CMAKE_SOURCE_DIR}/src/editor/pose_edit.cpp)
 target_include_directories(editor_model_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_model_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(editor_model_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)

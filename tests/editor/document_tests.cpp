@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/cage.hpp"
+#include "model_fixtures.hpp"
 #include "core/lattice.hpp"
 
 namespace {
@@ -33,9 +34,8 @@ using cd::editor::History;
 using cd::editor::Mode;
 using cd::editor::Which;
 
-std::shared_ptr<const Control> box(int n) {
-  return std::make_shared<Control>(cd::make_box_cage(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1), n));
-}
+using cd::editor_test::box;
+using cd::editor_test::moved;
 
 std::shared_ptr<const cd::Mesh> mesh() {
   auto m = std::make_shared<cd::Mesh>();
@@ -59,12 +59,6 @@ Document full_document() {
   d.set_control(Which::Lattice, std::make_shared<Control>(cd::make_lattice(spec)), cd::lattice_edges(spec), "lattice");
   d.set_control(Which::Parent, box(1), cd::editor::cage_edges(*box(1)), "coarse");
   return d;
-}
-
-MatrixX3d moved(const MatrixX3d& P, double dx) {
-  MatrixX3d Q = P;
-  Q.col(0).array() += dx;
-  return Q;
 }
 
 TEST(Document, EachKindOfChangeBumpsTheRevisionOnce) {
