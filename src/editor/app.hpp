@@ -214,7 +214,6 @@ class App {
   void draw_ui();
   void draw_menu();
   void draw_side_panel();
-  void draw_status_bar();
   void draw_popups();
   void handle_viewport_input();
   // vector-field mode (vfield.cpp)

@@ -3,6 +3,9 @@
 
 #include <imgui.h>
 
+#include <cstdio>
+#include <utility>
+
 #include "core/deformer.hpp"
 #include "editor/app.hpp"
 
@@ -136,6 +139,60 @@ void draw_shortcuts(UiState& ui) {
     ImGui::EndTable();
   }
   ImGui::End();
+}
+
+void draw_status_bar(const Document& doc, const UiState& ui, const StatusFacts& facts) {
+  const ImGuiViewport* mv = ImGui::GetMainViewport();
+  const float h = ImGui::GetFrameHeight() + 4.0f * ui.ui_scale;
+  ImGui::SetNextWindowPos(ImVec2(0, mv->Size.y - h));
+  ImGui::SetNextWindowSize(ImVec2(mv->Size.x, h));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f * ui.ui_scale, 3.0f * ui.ui_scale));
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  if (doc.mesh) {
+    ImGui::Text("%s  %d vertices  %d triangles", doc.mesh_name.c_str(), doc.mesh->num_vertices(),
+                doc.mesh->num_faces());
+    ImGui::SameLine();
+    if (facts.control_points >= 0)
+      ImGui::Text("|  %s: %d points", doc.mode == Mode::Ffd ? "lattice" : "cage", facts.control_points);
+    ImGui::SameLine();
+    if (facts.outside > 0) {
+      ImGui::TextColored(ImVec4(kMarkerColor.r, kMarkerColor.g, kMarkerColor.b, 1.0f), "|  %d outside the cage",
+                         facts.outside);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Mesh vertices outside the rest %s, drawn as orange points (View menu). What the method\n"
+                          "does with them is in the Bind section; fit the cage with Edit rest shape (Ctrl+R).",
+                          doc.mode == Mode::Ffd ? "lattice" : "cage");
+      ImGui::SameLine();
+    }
+    ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", facts.bind_seconds, ui.deform_ms,
+                ui.normals_ms);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The last deformation: the product W(C - C_rest) and the vertex normals.\n"
+                        "The right end: where the last frame went (panels, deform, upload, scene, ImGui, swap).");
+  } else {
+    ImGui::TextDisabled("No mesh. File > Open mesh, or drop a file on the window.");
+  }
+  // where the last frame's time went: its largest part here, every part in
+  // the tooltip (llvmpipe rasterises in the swap)
+  const FrameTimes& t = ui.times;
+  const std::pair<const char*, double> parts[] = {{"panels", t.ui_ms},   {"deform", t.deform_ms},
+                                                  {"upload", t.upload_ms}, {"scene", t.scene_ms},
+                                                  {"ImGui", t.imgui_ms},   {"swap", t.swap_ms}};
+  const auto* top = &parts[0];
+  for (const auto& p : parts)
+    if (p.second > top->second) top = &p;
+  char right[96];
+  std::snprintf(right, sizeof right, "frame %.1f ms (%s %.1f)", ui.work_ms, top->first, top->second);
+  ImGui::SameLine(mv->Size.x - ImGui::CalcTextSize(right).x - 12.0f * ui.ui_scale);
+  ImGui::TextUnformatted(right);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The last frame, in ms: panels and input %.1f, deform %.1f, upload %.1f, scene draw %.1f,\n"
+                      "ImGui draw %.1f, swap %.1f (the software rasteriser works there). Idle, the editor sleeps.",
+                      t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
+  ImGui::End();
+  ImGui::PopStyleVar();
 }
 
 }  // namespace cd::editor

@@ -30,6 +30,18 @@ void draw_method_selector(const Document& doc, const UiState& ui, const Actions&
 // vector-field mode, whose panel is the tool's (vfield.cpp).
 void draw_method_panel(Document& doc, UiState& ui, const Actions& act);
 
+// What the status bar shows beyond the document and the UI state.
+struct StatusFacts {
+  int control_points = -1;  // of the control being edited; -1: none editable
+  int outside = 0;          // mesh vertices outside the rest control
+  double bind_seconds = 0;  // the last bind's time
+};
+
+// The bar along the window's bottom: the mesh, the control, the vertices
+// outside, the bind and deform times, and where the last frame's time went
+// (every part in the tooltip).
+void draw_status_bar(const Document& doc, const UiState& ui, const StatusFacts& facts);
+
 // The shortcuts window (Help > Shortcuts) while ui.show_help is set; its
 // close button clears it.
 void draw_shortcuts(UiState& ui);

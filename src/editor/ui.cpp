@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 void App::draw_ui() {
   draw_menu();
   draw_side_panel();
-  draw_status_bar();
+  draw_status_bar(doc_, ui_, {has_editable_control() ? active().size() : -1, outside_count(), bind_.seconds()});
   // the viewport: what the panels leave
   const ImGuiViewport* mv = ImGui::GetMainViewport();
   const float top = ImGui::GetFrameHeight();
@@ -268,60 +268,6 @@ void App::draw_side_panel() {
   ImGui::SameLine();
   ImGui::Checkbox("Cage", &ui_.show_control);
   ImGui::End();
-}
-
-void App::draw_status_bar() {
-  const ImGuiViewport* mv = ImGui::GetMainViewport();
-  const float h = ImGui::GetFrameHeight() + 4.0f * ui_.ui_scale;
-  ImGui::SetNextWindowPos(ImVec2(0, mv->Size.y - h));
-  ImGui::SetNextWindowSize(ImVec2(mv->Size.x, h));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f * ui_.ui_scale, 3.0f * ui_.ui_scale));
-  ImGui::Begin("##status", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus);
-  if (doc_.mesh) {
-    ImGui::Text("%s  %d vertices  %d triangles", doc_.mesh_name.c_str(), doc_.mesh->num_vertices(),
-                doc_.mesh->num_faces());
-    ImGui::SameLine();
-    if (has_editable_control())
-      ImGui::Text("|  %s: %d points", doc_.mode == Mode::Ffd ? "lattice" : "cage", active().size());
-    ImGui::SameLine();
-    if (outside_count() > 0) {
-      ImGui::TextColored(ImVec4(kMarkerColor.r, kMarkerColor.g, kMarkerColor.b, 1.0f), "|  %d outside the cage",
-                         outside_count());
-      if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Mesh vertices outside the rest %s, drawn as orange points (View menu). What the method\n"
-                          "does with them is in the Bind section; fit the cage with Edit rest shape (Ctrl+R).",
-                          doc_.mode == Mode::Ffd ? "lattice" : "cage");
-      ImGui::SameLine();
-    }
-    ImGui::Text("|  bind %.2f s  |  deform %.2f ms (normals %.2f)", bind_.seconds(), ui_.deform_ms,
-                ui_.normals_ms);
-    if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("The last deformation: the product W(C - C_rest) and the vertex normals.\n"
-                        "The right end: where the last frame went (panels, deform, upload, scene, ImGui, swap).");
-  } else {
-    ImGui::TextDisabled("No mesh. File > Open mesh, or drop a file on the window.");
-  }
-  // where the last frame's time went: its largest part here, every part in
-  // the tooltip (llvmpipe rasterises in the swap)
-  const FrameTimes& t = ui_.times;
-  const std::pair<const char*, double> parts[] = {{"panels", t.ui_ms},   {"deform", t.deform_ms},
-                                                  {"upload", t.upload_ms}, {"scene", t.scene_ms},
-                                                  {"ImGui", t.imgui_ms},   {"swap", t.swap_ms}};
-  const auto* top = &parts[0];
-  for (const auto& p : parts)
-    if (p.second > top->second) top = &p;
-  char right[96];
-  std::snprintf(right, sizeof right, "frame %.1f ms (%s %.1f)", ui_.work_ms, top->first, top->second);
-  ImGui::SameLine(mv->Size.x - ImGui::CalcTextSize(right).x - 12.0f * ui_.ui_scale);
-  ImGui::TextUnformatted(right);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("The last frame, in ms: panels and input %.1f, deform %.1f, upload %.1f, scene draw %.1f,\n"
-                      "ImGui draw %.1f, swap %.1f (the software rasteriser works there). Idle, the editor sleeps.",
-                      t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms);
-  ImGui::End();
-  ImGui::PopStyleVar();
 }
 
 void App::draw_popups() {
