@@ -230,10 +230,16 @@ class App {
   void update_deformation();
   void upload();
   void render_scene();
+  // The state snapshot: what the editor holds and where things are on
+  // screen; the deformed mesh (world positions) only when with_mesh.
+  nlohmann::json state_json(bool with_mesh) const;
+  // Marks the state file stale when the snapshot (without the mesh's
+  // positions, which follow the deform count in it) differs from the one
+  // last written: the file never lags what it shows.
+  void note_state_changes();
   void write_state_file();
   // Reads the top-level windows ImGui drew this frame into drawn_windows_
-  // (back to front: name, x, y, width, height in window pixels) and marks the
-  // state file stale when they changed.
+  // (back to front: name, x, y, width, height in window pixels).
   void note_drawn_windows();
   struct DrawnWindow {
     std::string name;
@@ -384,6 +390,10 @@ class App {
   std::vector<std::string> drops_;
 
   ControlUploads control_uploads_;  // what the drawn control's buffers were sent from
+  // Something changed that one more frame must show (a result landed, a
+  // message came), and the state file is to be rewritten. Changes made by
+  // input need no mark: input keeps frames coming, and note_state_changes
+  // finds what the state file shows changed.
   bool state_dirty_ = true;
   DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
   DeformKey deform_key() const;  // what it depends on now
@@ -408,6 +418,7 @@ class App {
   long frame_index_ = 0;
   double last_state_write_ = 0.0;
   std::vector<DrawnWindow> drawn_windows_;
+  std::string state_print_, state_written_;  // the snapshot now and as last written (note_state_changes)
   double full_scene_ms_ = 0.0;  // the last full-resolution scene's draw and present
   int redraw_frames_ = 0;                       // frames still to draw after a change without input
   long idle_waits_ = 0, busy_frames_ = 0;       // frames that slept on events / ran back to back

@@ -347,7 +347,10 @@ void App::frame() {
   }
 
   ImGui::Render();
-  if (!options_.state_path.empty()) note_drawn_windows();
+  if (!options_.state_path.empty()) {
+    note_drawn_windows();
+    note_state_changes();
+  }
   const std::uint64_t uploads_before = upload_count_;
   const bool state_before = state_dirty_;
   const double t_upload = glfwGetTime();

@@ -74,7 +74,6 @@ bool App::gizmo_shortcut(const KeyEvent& k) {
   } else {
     return false;
   }
-  state_dirty_ = true;
   return true;
 }
 
@@ -83,7 +82,6 @@ bool App::place_cursor(glm::dvec2 mouse) {
   if (!pick_mesh(mouse, hit)) return false;
   ui_.cursor = hit;
   ui_.cursor_set = true;
-  state_dirty_ = true;
   return true;
 }
 

@@ -43,12 +43,10 @@ void App::handle_shortcuts() {
                        : k.key == GLFW_KEY_KP_3 ? Camera::View::Right
                                                 : Camera::View::Top,
                        ctrl);
-      state_dirty_ = true;
       continue;
     }
     if (!io.WantTextInput && k.key == GLFW_KEY_KP_5) {
       camera_.ortho = !camera_.ortho;
-      state_dirty_ = true;
       continue;
     }
     // application shortcuts work unless a text field has the keyboard
@@ -72,9 +70,9 @@ void App::handle_shortcuts() {
     }
     if (io.WantCaptureKeyboard) continue;
     switch (k.key) {
-      case GLFW_KEY_W: gizmo_.mode = GizmoMode::Translate; state_dirty_ = true; break;
-      case GLFW_KEY_E: gizmo_.mode = GizmoMode::Rotate; state_dirty_ = true; break;
-      case GLFW_KEY_T: gizmo_.mode = GizmoMode::Scale; state_dirty_ = true; break;
+      case GLFW_KEY_W: gizmo_.mode = GizmoMode::Translate; break;
+      case GLFW_KEY_E: gizmo_.mode = GizmoMode::Rotate; break;
+      case GLFW_KEY_T: gizmo_.mode = GizmoMode::Scale; break;
       case GLFW_KEY_G: case GLFW_KEY_R: case GLFW_KEY_S: modal_begin(k.key); break;
       case GLFW_KEY_F: frame_selection(false); break;
       case GLFW_KEY_HOME: frame_selection(true); break;
@@ -82,7 +80,7 @@ void App::handle_shortcuts() {
       case GLFW_KEY_Z: ui_.wireframe = !ui_.wireframe; break;
       case GLFW_KEY_V: ui_.weight_view = !ui_.weight_view; break;
       case GLFW_KEY_F12: open_browser(FilePurpose::Screenshot); break;
-      case GLFW_KEY_F1: ui_.show_help = !ui_.show_help; state_dirty_ = true; break;
+      case GLFW_KEY_F1: ui_.show_help = !ui_.show_help; break;
       case GLFW_KEY_ESCAPE:
         if (ui_.drag == UiState::Drag::Gizmo) {
           cancel_pose_edit();
@@ -121,9 +119,9 @@ void App::handle_viewport_input() {
     const glm::dvec2 d = m - ui_.last_mouse;
     ui_.last_mouse = m;
     switch (ui_.drag) {
-      case UiState::Drag::Orbit: camera_.orbit(d.x, d.y); state_dirty_ = true; break;
-      case UiState::Drag::Pan: camera_.pan(d.x, d.y, vp); state_dirty_ = true; break;
-      case UiState::Drag::Dolly: camera_.dolly((d.x - d.y) * 0.02); state_dirty_ = true; break;
+      case UiState::Drag::Orbit: camera_.orbit(d.x, d.y); break;
+      case UiState::Drag::Pan: camera_.pan(d.x, d.y, vp); break;
+      case UiState::Drag::Dolly: camera_.dolly((d.x - d.y) * 0.02); break;
       case UiState::Drag::Gizmo: {
         const GizmoTransform T = gizmo_.drag(camera_, vp, m, io.KeyCtrl);
         apply_transform(pose_edit_.before(), T, ui_.gizmo_centre);
@@ -187,10 +185,7 @@ void App::handle_viewport_input() {
     return;
   }
   ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, pivot_point(), m) : GizmoPart::None;
-  if (io.MouseWheel != 0) {
-    camera_.dolly(io.MouseWheel);
-    state_dirty_ = true;
-  }
+  if (io.MouseWheel != 0) camera_.dolly(io.MouseWheel);
   auto start = [&](UiState::Drag d) {
     ui_.drag = d;
     ui_.drag_start = ui_.last_mouse = m;

@@ -23,7 +23,6 @@ bool App::modal_begin(int glfw_key) {
   m.local_frame = selection_frame();
   modal_ = std::move(m);
   begin_pose_edit();
-  state_dirty_ = true;
   return true;
 }
 
@@ -95,7 +94,6 @@ void App::modal_end(bool confirm) {
     cancel_pose_edit();
   }
   modal_ = ModalTransform{};
-  state_dirty_ = true;
 }
 
 }  // namespace cd::editor

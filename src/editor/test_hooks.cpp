@@ -55,13 +55,10 @@ void App::note_drawn_windows() {
     const bool top_level = !(w->Flags & (ImGuiWindowFlags_ChildWindow | ImGuiWindowFlags_Tooltip));
     if (top_level && w->Active && !w->Hidden) drawn.push_back({w->Name, {w->Pos.x, w->Pos.y, w->Size.x, w->Size.y}});
   }
-  if (drawn != drawn_windows_) {
-    drawn_windows_ = std::move(drawn);
-    state_dirty_ = true;
-  }
+  drawn_windows_ = std::move(drawn);
 }
 
-void App::write_state_file() {
+nlohmann::json App::state_json(bool with_mesh) const {
   nlohmann::json j;
   int wx = 0, wy = 0, ww = 0, wh = 0;
   glfwGetWindowPos(window_, &wx, &wy);
@@ -146,9 +143,7 @@ void App::write_state_file() {
   j["shader_dir"] = shader_dir_;
   if (doc_.mesh) {
     j["mesh_path"] = doc_.mesh->path;
-    // not while a drag runs: its JSON takes longer than the frame (a
-    // snapshot with it follows the release)
-    if (ui_.drag == UiState::Drag::None && !modal_.active()) {
+    if (with_mesh) {
       // world positions: the drawn ones plus the render origin, in double
       const MatrixX3d w = scene_.origin.world(mesh_view_.deformed());
       j["deformed"] = std::vector<double>(w.data(), w.data() + w.size());
@@ -158,7 +153,23 @@ void App::write_state_file() {
   levels_state(j);
   locals_state(j);
   j["outside"] = {{"count", outside_count()}, {"shown", ov_.show}};
-  const std::string text = j.dump();
+  return j;
+}
+
+void App::note_state_changes() {
+  // the mesh's JSON not while a drag runs: it takes longer than the frame
+  // (the snapshot with it follows the release)
+  const bool with_mesh = ui_.drag == UiState::Drag::None && !modal_.active();
+  std::string print = state_json(false).dump();
+  print += with_mesh ? " with the mesh" : " without the mesh";
+  if (print != state_written_) state_dirty_ = true;
+  state_print_ = std::move(print);
+}
+
+void App::write_state_file() {
+  const bool with_mesh = ui_.drag == UiState::Drag::None && !modal_.active();
+  const std::string text = state_json(with_mesh).dump();
+  state_written_ = state_print_;
   try {
     write_file_atomically(options_.state_path, [&](std::ostream& os) { os << text; });
   } catch (const std::exception&) {
