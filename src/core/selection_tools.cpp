@@ -87,6 +87,14 @@ double mirror_plane_center(const MatrixX3d& points, int axis) {
   return 0.5 * (points.col(axis).minCoeff() + points.col(axis).maxCoeff());
 }
 
+MirrorMap shape_mirror_pairs(const MatrixX3d& points, int axis) {
+  if (axis < 0 || axis > 2)
+    throw InvalidInput("the mirror axis must be X, Y or Z (0, 1 or 2), got " + std::to_string(axis) + ".");
+  double diagonal = 0.0;
+  if (points.rows() > 0) diagonal = (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
+  return find_mirror_pairs(points, axis, mirror_plane_center(points, axis), 1e-4 * std::max(1e-12, diagonal));
+}
+
 std::string MirrorMap::report() const {
   const char* names = "XYZ";
   if (unpaired.empty())

@@ -11,8 +11,7 @@
 //   cd::apply_weighted_transform(posed.points, start, w, delta);
 //   // with symmetry on (pairs found once when the control is loaded or the
 //   // axis changes; tell the user about map.unpaired):
-//   cd::MirrorMap map = cd::find_mirror_pairs(rest.points, 0,
-//       cd::mirror_plane_center(rest.points, 0), 1e-4 * diagonal);
+//   cd::MirrorMap map = cd::shape_mirror_pairs(rest.points, 0);
 //   std::vector<int> moved = indices with w > 0;  // the points the drag changed
 //   cd::mirror_edit(posed.points, map, moved);
 // The viewport shows w per point (e.g. colour) and the radius as a sphere.
@@ -71,6 +70,12 @@ double mirror_plane_center(const MatrixX3d& points, int axis);
 // the plane map to themselves. Spatial hashing: about O(#P). Throws
 // InvalidInput for an axis outside 0..2 or a non-positive tolerance.
 MirrorMap find_mirror_pairs(const MatrixX3d& points, int axis, double plane, double tolerance);
+
+// The mirror pairs the editor uses: points across their own bounding box's
+// mid-plane along axis (mirror_plane_center), with a tolerance of 1e-4 of the
+// box's diagonal, so the same shape pairs alike in any unit and at any
+// distance from the origin. Throws InvalidInput for an axis outside 0..2.
+MirrorMap shape_mirror_pairs(const MatrixX3d& points, int axis);
 
 // Makes an edit symmetric: for each index in edited, its partner gets the
 // reflection of its position; an on-plane point is projected back onto the

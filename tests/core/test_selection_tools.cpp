@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <numbers>
 
 #include "core/cage.hpp"
@@ -141,3 +143,40 @@ TEST(Mirror, EditIsMirroredAndOnPlanePointsStayOnPlane) {
 }
 
 }  // namespace
+
+// shape_mirror_pairs scales its tolerance with the shape: a box cage with a
+// pair of inner points pairs alike in millimetres, metres and kilometres, at
+// the origin and 1e4 from it; moving one inner point by 0.5e-4 of the
+// diagonal (computed here from the corners) keeps the pair, by 3e-4 breaks it.
+TEST(Mirror, ShapePairsAlikeInAnyUnitAndFarFromTheOrigin) {
+  const cd::Control cage = cd::make_box_cage(Eigen::Vector3d(-1, -2, -3), Eigen::Vector3d(3, 2, 1), 3);
+  const int n = cage.num_points();
+  for (const double scale : {1e-3, 1.0, 1e3}) {
+    for (const double offset : {0.0, 1e4}) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const double diagonal = scale * std::sqrt(3.0 * 16.0);  // the box is 4 by 4 by 4
+        const double plane = offset + scale * (axis == 0 ? 1.0 : axis == 1 ? 0.0 : -1.0);
+        Eigen::RowVector3d q = Eigen::RowVector3d::Constant(offset) + scale * Eigen::RowVector3d(0.7, 0.3, -0.8);
+        Eigen::RowVector3d mate = q;
+        mate(axis) = 2.0 * plane - q(axis);
+        MatrixX3d P(n + 2, 3);
+        P.topRows(n) = (cage.points * scale).array() + offset;
+        P.row(n) = q;
+        P.row(n + 1) = mate;
+        const cd::MirrorMap map = cd::shape_mirror_pairs(P, axis);
+        ASSERT_TRUE(map.complete()) << map.report() << " scale " << scale << " offset " << offset;
+        EXPECT_EQ(map.partner[n], n + 1);
+        EXPECT_NEAR(map.plane, plane, 1e-9 * std::max(1.0, offset));
+        const int across = (axis + 1) % 3;  // along the plane: the box and its mid-plane stay
+        for (const auto& [moved_by, paired] : {std::pair{0.5e-4, true}, std::pair{3e-4, false}}) {
+          MatrixX3d Q = P;
+          Q(n + 1, across) += moved_by * diagonal;
+          const cd::MirrorMap m = cd::shape_mirror_pairs(Q, axis);
+          EXPECT_EQ(m.partner[n] == n + 1, paired) << "scale " << scale << " offset " << offset << " by " << moved_by;
+          EXPECT_EQ(m.unpaired.size(), paired ? 0u : 2u);
+        }
+      }
+    }
+  }
+  EXPECT_THROW(cd::shape_mirror_pairs(cage.points, -1), cd::InvalidInput);
+}
