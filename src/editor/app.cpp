@@ -41,7 +41,7 @@ void App::error(std::string text) {
   if (!options_.screenshot_path.empty()) std::cerr << "error: " << text << "\n";
   ui_.error_message = std::move(text);
   ui_.error_pending = true;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::act(const char* what, const std::function<void()>& f) {
@@ -144,7 +144,7 @@ void App::install_loaded(LoadedScene& loaded) {
     ui_.prompt_no_cage = true;
     if (doc_.mode == Mode::Ffd) make_lattice(false);
   }
-  state_dirty_ = true;
+  changed_ = true;
   overlay_dirty_ = true;
   if (doc_.mode == Mode::VectorField) vf_enter();
   if (ui_.auto_bind) request_bind();
@@ -155,7 +155,7 @@ void App::set_cage(std::shared_ptr<const Control> cage, std::string source) {
   doc_.set_control(Which::Cage, std::move(cage), std::move(edges), std::move(source));
   // edits of the old cage no longer apply
   history_.erase_if([](const Edit& e) { return e.which == Which::Cage; });
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::make_box_cage_action() {
@@ -178,7 +178,7 @@ void App::make_lattice(bool keep_pose) {
   doc_.set_control(Which::Lattice, std::make_shared<Control>(cd::make_lattice(spec)), lattice_edges(spec),
                    "lattice " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]),
                    same);
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::set_mode(Mode m) {
@@ -190,7 +190,7 @@ void App::set_mode(Mode m) {
   if (m == Mode::VectorField) vf_enter();
   if (m == Mode::Ffd && !doc_.lattice.valid()) make_lattice(false);
   if (m != Mode::Ffd && m != Mode::VectorField && !doc_.cage.valid() && doc_.mesh) ui_.prompt_no_cage = true;
-  state_dirty_ = true;
+  changed_ = true;
   if (ui_.auto_bind) request_bind();
 }
 
@@ -258,7 +258,7 @@ void App::poll_tasks() {
   }
   if (auto r = bind_.poll()) {
     if (r->value) {
-      state_dirty_ = true;
+      changed_ = true;
       if (!r->value->outside_note.empty()) notify(r->value->outside_note, true);
       if (!r->value->quad_note.empty()) notify(r->value->quad_note, true);
       for (const std::string& w : r->value->warnings) error(w);
@@ -310,7 +310,7 @@ void App::update_deformation() {
     error(e.what());
   }
   ui_.deform_ms = (glfwGetTime() - t0) * 1000.0;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::start_layering() {
@@ -339,7 +339,7 @@ void App::poll_layering() {
     return;
   mesh_view_.set_positions(doc_.mesh, scene_.origin.local(*r->value));
   deformed_layered_ = true;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::upload() {
@@ -349,7 +349,7 @@ void App::upload() {
                               &bound_control()};
     const int sent = mesh_view_.upload(*renderer_, doc_.mesh, w);
     upload_count_ += sent;
-    if (sent) state_dirty_ = true;
+    if (sent) changed_ = true;
     if (mesh_view_.positions_sent()) ov_.points_dirty = true;
   }
   const ControlState* c = (doc_.mode == Mode::VectorField) ? nullptr : &active();

@@ -46,6 +46,7 @@
 #include "editor/renderer.hpp"
 #include "editor/scene_load.hpp"
 #include "editor/task.hpp"
+#include "editor/ui_state.hpp"
 
 namespace cd::editor {
 
@@ -101,93 +102,8 @@ struct LevelSetView {
   std::vector<std::string> warnings;
 };
 
-// Where the last frame's time went, in milliseconds (the status bar).
-struct FrameTimes {
-  double ui_ms = 0, deform_ms = 0, upload_ms = 0, scene_ms = 0, imgui_ms = 0, swap_ms = 0;
-  int scene_div = 1;  // the scene's resolution divisor (scene_resolution.hpp)
-};
-
-// Everything the panels and the viewport input read and write.
-struct UiState {
-  bool auto_bind = true;
-  bool flat = false, wireframe = false, weight_view = false;
-  bool show_control = true, show_control_faces = true, show_mesh = true;
-  // soft selection and symmetry (core/selection_tools.hpp)
-  float soft_radius = 0.0f;  // 0: hard selection
-  int falloff = 0;           // Falloff::Smooth, Cosine, Linear
-  bool mirror = false;
-  int mirror_axis = 0;
-  float grid_field[2] = {0, 0};  // centre of the harmonic grid slider (window pixels; tests)
-  // the gizmo's axes and pivot (gizmo_options.cpp)
-  bool local_axes = false;  // the selection's normal frame instead of the world's
-  int pivot = 0;            // 0 median point, 1 bounding-box centre, 2 the 3D cursor
-  glm::dvec3 cursor{0.0};   // the 3D cursor (Shift+right click on the mesh)
-  bool cursor_set = false;
-  float rotate_deg[3] = {0, 0, 0};
-  float scale[3] = {1, 1, 1};
-
-  enum class Drag { None, Orbit, Pan, Dolly, Gizmo, Box, Click };
-  Drag drag = Drag::None;
-  glm::dvec2 drag_start{0.0}, last_mouse{0.0};
-  glm::dvec3 gizmo_centre{0.0};
-  GizmoPart hovered = GizmoPart::None;
-  int click_modifiers = 0;  // 1 shift, 2 ctrl
-
-  std::string error_message;  // shown in a modal
-  bool error_pending = false;
-  struct Toast {
-    std::string text;
-    double until;
-    bool warning;
-  };
-  std::vector<Toast> toasts;
-
-  bool prompt_no_cage = false;  // offer lattice / box cage
-  std::string dropped_path;     // a single dropped file waiting for "mesh or cage?"
-  bool show_help = false;
-  bool browser_was_visible = false;  // for the test hook's state file
-  bool half_res_warmed = false;      // the software half-resolution path has run once
-  int edit_div = 0;                  // an edit drag's scene divisor, held to its end (0: none)
-
-  // measurements for the status bar
-  double fps = 0.0, frame_ms = 0.0, work_ms = 0.0, deform_ms = 0.0, normals_ms = 0.0;
-  FrameTimes times;  // the last frame that ran
-  float panel_width = 330.0f;
-  Viewport viewport;
-  float ui_scale = 1.0f;
-};
-
 struct KeyEvent {
   int key, mods;
-};
-
-// The document (session file, unsaved changes, recovery offers), the timeline
-// and the automatic cage as the user sets them up (project.cpp, timeline.cpp,
-// soft_select.cpp, autocage_action.cpp); soft selection and mirror settings
-// live in UiState.
-struct WorkflowUi {
-  int auto_cage_vertices = 200;
-  // the document
-  std::string session_path;  // empty: unsaved ("untitled")
-  bool dirty = false;        // unsaved changes; the title shows "*"
-  std::vector<RecoveryInfo> recoveries;  // offered at start-up, newest first
-  bool started = false;
-  std::string title;
-  double last_autosave_check = 0.0;
-  // timeline
-  bool show_timeline = true;
-  int frame = 1, first_frame = 1, last_frame = 48;
-  int interpolation = 0;  // 0 linear, 1 Catmull-Rom
-  bool playing = false;
-  double play_position = 1.0;  // fractional frame while playing
-  double play_clock = 0.0;     // glfwGetTime() of the last playback step
-  float fps = 24.0f;
-  float export_button[2] = {0, 0};     // centre of "Export sequence..." (window pixels; tests)
-  float auto_cage_button[2] = {0, 0};  // centre of "Make cage" (window pixels; tests)
-  float discard_button[2] = {0, 0};    // centre of "Discard and open" (window pixels; tests)
-  // soft selection (UiState::soft_radius > 0 is on) and the mirror report
-  float soft_radius_off = 0.0f;  // the radius O turns back on; 0: a fraction of the control's size
-  std::uint64_t mirror_reported = 0;  // (control version, axis) whose pairing was reported
 };
 
 class App {
@@ -214,7 +130,6 @@ class App {
   void draw_ui();
   void draw_menu();
   void draw_side_panel();
-  void draw_popups();
   void handle_viewport_input();
   // vector-field mode (vfield.cpp)
   void vf_enter();
@@ -233,7 +148,7 @@ class App {
   // The state snapshot: what the editor holds and where things are on
   // screen; the deformed mesh (world positions) only when with_mesh.
   nlohmann::json state_json(bool with_mesh) const;
-  // Marks the state file stale when the snapshot (without the mesh's
+  // Sets state_stale_ when the snapshot (without the mesh's
   // positions, which follow the deform count in it) differs from the one
   // last written: the file never lags what it shows.
   void note_state_changes();
@@ -371,9 +286,6 @@ class App {
   bool modal_key(const KeyEvent& k);  // true while a modal transform takes the keys
   void modal_update();                // each frame: follow the mouse, draw the header
   void modal_end(bool confirm);
-  // The panel's rotate and scale fields show T's rotation (Euler, degrees,
-  // Rz Ry Rx) and scale, so "Apply rotate + scale" repeats the last one.
-  void show_in_fields(const GizmoTransform& T);
   ModalTransform modal_;
   PoseEdit pose_edit_;
   bool modal_dirty_ = false;
@@ -390,11 +302,13 @@ class App {
   std::vector<std::string> drops_;
 
   ControlUploads control_uploads_;  // what the drawn control's buffers were sent from
-  // Something changed that one more frame must show (a result landed, a
-  // message came), and the state file is to be rewritten. Changes made by
-  // input need no mark: input keeps frames coming, and note_state_changes
-  // finds what the state file shows changed.
-  bool state_dirty_ = true;
+  // Something changed that one more frame must show although no input came
+  // (a result landed, a message came). Changes made by input need no mark:
+  // input keeps frames coming.
+  bool changed_ = true;
+  // The state file (--state-file) lags what it shows: set by
+  // note_state_changes, cleared when the file is written.
+  bool state_stale_ = false;
   DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
   DeformKey deform_key() const;  // what it depends on now
 

@@ -51,7 +51,7 @@ glm::dvec3 App::selection_centre() const {
 }
 
 void App::selection_changed() {
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::select_all(bool on) {
@@ -87,13 +87,11 @@ void App::apply_transform(const MatrixX3d& base, const GizmoTransform& T, const 
   }
   // symmetry: partners across the rest shape's mid-plane get the reflection
   if (ui_.mirror) {
-    const double tol = 1e-4 * std::max(1e-12, bounding_box(c.rest->points).diagonal());
-    const MirrorMap map = find_mirror_pairs(c.rest->points, ui_.mirror_axis,
-                                            mirror_plane_center(c.rest->points, ui_.mirror_axis), tol);
+    const MirrorMap map = shape_mirror_pairs(c.rest->points, ui_.mirror_axis);
     mirror_edit(P, map, edited);
   }
   pose_edit_.preview(doc_, P);
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::begin_pose_edit() {
@@ -102,12 +100,12 @@ void App::begin_pose_edit() {
 
 void App::commit_pose_edit(std::string label) {
   pose_edit_.commit(doc_, history_, std::move(label));
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::cancel_pose_edit() {
   pose_edit_.cancel(doc_);
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::set_pose_as_edit(const MatrixX3d& posed, std::string label) {
@@ -118,7 +116,7 @@ void App::set_pose_as_edit(const MatrixX3d& posed, std::string label) {
 
 void App::push_history(Edit e) {
   history_.push(std::move(e));
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::undo() {
@@ -129,7 +127,7 @@ void App::undo() {
       ++track_edits_;
       notify("Undid " + e.label + ".");
       history_.undone(std::move(e));
-      state_dirty_ = true;
+      changed_ = true;
       return;
     }
     if (e.which == Which::Mesh) {
@@ -147,7 +145,7 @@ void App::undo() {
     }
     if (!doc_.apply(e, false)) continue;  // stale
     history_.undone(std::move(e));
-    state_dirty_ = true;
+    changed_ = true;
     return;
   }
   notify("Nothing to undo.");
@@ -161,7 +159,7 @@ void App::redo() {
       ++track_edits_;
       notify("Redid " + e.label + ".");
       history_.redone(std::move(e));
-      state_dirty_ = true;
+      changed_ = true;
       return;
     }
     if (e.which == Which::Mesh) {
@@ -178,7 +176,7 @@ void App::redo() {
     }
     if (!doc_.apply(e, true)) continue;  // stale
     history_.redone(std::move(e));
-    state_dirty_ = true;
+    changed_ = true;
     return;
   }
   notify("Nothing to redo.");
@@ -225,7 +223,7 @@ void App::frame_selection(bool all) {
   double r = 0.5 * b.diagonal();
   if (pts.rows() == 1 || r < camera_.scene_radius * 0.05) r = camera_.scene_radius * 0.15;
   camera_.frame(glm::dvec3(b.center().x(), b.center().y(), b.center().z()), r);
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 // ------------------------------------------------------------------ export

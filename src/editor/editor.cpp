@@ -18,6 +18,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
 
 #include "core/io/atomic_file.hpp"
 #include "core/resources.hpp"
@@ -352,7 +353,7 @@ void App::frame() {
     note_state_changes();
   }
   const std::uint64_t uploads_before = upload_count_;
-  const bool state_before = state_dirty_;
+  const bool stale_before = state_stale_;
   const double t_upload = glfwGetTime();
   upload();
   const double t_scene = glfwGetTime();
@@ -387,19 +388,14 @@ void App::frame() {
       notify("Saved " + p);
     });
   }
-  if (browser_.visible() != ui_.browser_was_visible) {
-    ui_.browser_was_visible = browser_.visible();
-    state_dirty_ = true;
-  }
   // the test hook's snapshot (the deformed mesh in JSON: milliseconds on a
   // big mesh) at most ten times a second while a drag runs
   const bool dragging = ui_.drag != UiState::Drag::None;
-  if (!options_.state_path.empty() && state_dirty_ && (!dragging || glfwGetTime() - last_state_write_ > 0.1)) {
-    state_dirty_ = false;
+  if (!options_.state_path.empty() && state_stale_ && (!dragging || glfwGetTime() - last_state_write_ > 0.1)) {
+    state_stale_ = false;
     last_state_write_ = glfwGetTime();
     write_state_file();
   }
-  if (options_.state_path.empty()) state_dirty_ = false;  // no snapshot to write: the change is drawn
   const double t_swap = glfwGetTime();
   glfwSwapBuffers(window_);
   // where this frame's time went (the status bar): the panels and input, the
@@ -417,7 +413,8 @@ void App::frame() {
   }
   // something changed without input (a result landed, a message came): one
   // more frame, so ImGui's layout settles before the loop sleeps
-  if (upload_count_ != uploads_before || state_before) redraw_frames_ = std::max(redraw_frames_, 1);
+  if (upload_count_ != uploads_before || stale_before || std::exchange(changed_, false))
+    redraw_frames_ = std::max(redraw_frames_, 1);
   const double work = (glfwGetTime() - t_start) * 1000.0;
   ui_.work_ms = 0.9 * ui_.work_ms + 0.1 * work;
   ui_.frame_ms = interval;

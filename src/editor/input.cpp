@@ -17,6 +17,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/resources.hpp"
 #include "editor/app.hpp"
+#include "editor/selection_panel.hpp"
 #include "editor/gl.hpp"
 
 namespace cd::editor {
@@ -125,7 +126,7 @@ void App::handle_viewport_input() {
       case UiState::Drag::Gizmo: {
         const GizmoTransform T = gizmo_.drag(camera_, vp, m, io.KeyCtrl);
         apply_transform(pose_edit_.before(), T, ui_.gizmo_centre);
-        show_in_fields(T);
+        show_in_fields(ui_, T);
         break;
       }
       case UiState::Drag::Click:

@@ -28,7 +28,7 @@ void App::set_parent_cage(std::shared_ptr<const Control> cage, std::string sourc
   doc_.set_control(Which::Parent, std::move(cage), std::move(edges), std::move(source));
   const ControlState& P = doc_.parent;
   lv_.ghost_dirty = true;
-  state_dirty_ = true;
+  changed_ = true;
   notify("Coarse cage " + fs::path(P.source).filename().string() +
          ": Page Up edits it, Page Down the fine cage; the mesh follows the fine cage.");
 }
@@ -52,7 +52,7 @@ void App::remove_parent_cage() {
   lv_.kept_levels.clear();
   lv_.kept_siblings.clear();
   lv_.ghost_dirty = true;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::shift_fine_history(const MatrixX3d& delta) {
@@ -127,7 +127,7 @@ void App::levels_frame() {
   doc_.set_points(fine, fine.posed + delta);
   shift_fine_history(delta);
   lv_.applied = now;
-  state_dirty_ = true;
+  changed_ = true;
   lv_.ghost_dirty = true;
 }
 
@@ -148,7 +148,7 @@ bool App::levels_shortcut(const KeyEvent& k) {
     }
     notify(lv_.rest_mode ? "Editing the rest shape: moves fit the cage to the mesh (Ctrl+R to pose again)."
                          : "Posing the cage.");
-    state_dirty_ = true;
+    changed_ = true;
     return true;
   }
   if (k.mods != 0 || (k.key != GLFW_KEY_PAGE_UP && k.key != GLFW_KEY_PAGE_DOWN)) return false;
@@ -158,7 +158,7 @@ bool App::levels_shortcut(const KeyEvent& k) {
   if (coarse != lv_.parent_active) {
     lv_.parent_active = coarse;
     lv_.ghost_dirty = true;
-    state_dirty_ = true;
+    changed_ = true;
   }
   return true;
 }
@@ -191,7 +191,7 @@ void App::levels_draw_panel() {
   ImGui::TextDisabled("PgDn");
   if (was != parent_editing()) {
     lv_.ghost_dirty = true;
-    state_dirty_ = true;
+    changed_ = true;
   }
   ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(doc_.parent.source).filename().string().c_str(), doc_.parent.size(),
                       lv_.binder.running() ? ", binding..." : "");

@@ -105,7 +105,7 @@ void App::locals_frame() {
       ++lc_.binding_serial;
       lc_.bound_key = lc_.bind_key;
       lc_.parent_seen.resize(0, 3);  // follow the coarse pose now
-      state_dirty_ = true;
+      changed_ = true;
       // the fine cage's own notes came with its binding
       const std::string fine = doc_.cage.source + ": ";
       for (const std::string& n : lc_.binding->notes)
@@ -128,7 +128,7 @@ void App::locals_frame() {
     } catch (const std::exception& e) {
       error(e.what());
     }
-    state_dirty_ = true;
+    changed_ = true;
     return;
   }
   if (!stack_usable() || !doc_.parent.valid()) return;
@@ -144,7 +144,7 @@ void App::locals_frame() {
     shift_local_history(doc_.locals[i], delta);
     lc_.lines_dirty = true;
   }
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::shift_local_history(const LocalCage& c, const MatrixX3d& delta) {
@@ -161,7 +161,7 @@ void App::set_local_active(int i) {
   lc_.active = i;
   if (i >= 0) lv_.parent_active = false;
   lv_.ghost_dirty = lc_.lines_dirty = true;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::add_local_cage(const std::string& path) {
@@ -190,7 +190,7 @@ void App::remove_local_cage(int i) {
   history_.erase_if(stale);
   doc_.remove_local(i);
   lc_.active = -1;
-  lv_.ghost_dirty = lc_.lines_dirty = state_dirty_ = true;
+  lv_.ghost_dirty = lc_.lines_dirty = changed_ = true;
 }
 
 void App::locals_to_session(Session& s) const {

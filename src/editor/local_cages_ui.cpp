@@ -43,7 +43,7 @@ void App::locals_draw_panel() {
       ImGui::SetNextItemWidth(120.0f * ui_.ui_scale);
       ImGui::SliderFloat("falloff", &f, 0.0f, 1.0f, "%.2f");
       // rebound once the slider is let go, not at every step of it
-      if (ImGui::IsItemDeactivatedAfterEdit() && doc_.set_local_falloff(lc_.active, f)) state_dirty_ = true;
+      if (ImGui::IsItemDeactivatedAfterEdit() && doc_.set_local_falloff(lc_.active, f)) changed_ = true;
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("The blend width as a fraction of the cage's size: 0 moves the whole mesh as this cage "
                           "says, larger fades it out more gently towards the cage's surface.");

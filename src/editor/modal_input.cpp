@@ -3,10 +3,8 @@
 // one edit on the history or with the points put back.
 #include <imgui.h>
 
-#define GLM_ENABLE_EXPERIMENTAL
-#include <glm/gtx/euler_angles.hpp>
-
 #include "editor/app.hpp"
+#include "editor/selection_panel.hpp"
 
 namespace cd::editor {
 
@@ -51,7 +49,7 @@ void App::modal_update() {
     modal_dirty_ = false;
     const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, m);
     apply_transform(pose_edit_.before(), T, modal_.centre);
-    show_in_fields(T);
+    show_in_fields(ui_, T);
   }
   const std::string text = modal_.describe(modal_transform(modal_, camera_, ui_.viewport, m));
   const Viewport& vp = ui_.viewport;
@@ -62,24 +60,6 @@ void App::modal_update() {
   dl->AddText(at, IM_COL32(255, 220, 120, 255), text.c_str());
 }
 
-void App::show_in_fields(const GizmoTransform& T) {
-  // T.linear = R S with R = Rz Ry Rx (the panel's order) and S diagonal:
-  // the column norms are the scales, the normalised columns R
-  glm::dmat3 R = T.linear;
-  glm::dvec3 S(1.0);
-  for (int k = 0; k < 3; ++k) {
-    S[k] = glm::length(R[k]);
-    if (S[k] > 1e-12) R[k] /= S[k];
-  }
-  double z = 0, y = 0, x = 0;
-  glm::extractEulerAngleZYX(glm::dmat4(R), z, y, x);
-  const double deg[3] = {glm::degrees(x), glm::degrees(y), glm::degrees(z)};
-  for (int k = 0; k < 3; ++k) {
-    ui_.rotate_deg[k] = std::abs(deg[k]) < 1e-9 ? 0.0f : float(deg[k]);
-    ui_.scale[k] = float(S[k]);
-  }
-}
-
 void App::modal_end(bool confirm) {
   if (!modal_.active()) return;
   const char* names[] = {"", "Move", "Rotate", "Scale"};
@@ -88,7 +68,7 @@ void App::modal_end(bool confirm) {
     const ImVec2 p = ImGui::GetIO().MousePos;
     const GizmoTransform T = modal_transform(modal_, camera_, ui_.viewport, glm::dvec2(p.x, p.y));
     apply_transform(pose_edit_.before(), T, modal_.centre);
-    show_in_fields(T);
+    show_in_fields(ui_, T);
     commit_pose_edit(names[int(modal_.kind)]);
   } else {
     cancel_pose_edit();

@@ -42,7 +42,7 @@ void App::outside_frame() {
       ov_.mesh = ov_.job_mesh;
       ov_.which = ov_.job_which;
       ov_.version = ov_.job_version;
-      ov_.points_dirty = state_dirty_ = true;
+      ov_.points_dirty = changed_ = true;
     }
   }
   const bool has = doc_.mesh && doc_.mode != Mode::VectorField && bound_control().valid();
@@ -50,7 +50,7 @@ void App::outside_frame() {
   const int which = has ? static_cast<int>(bound_which()) : -1;
   const std::uint64_t version = has ? bound_control().version : 0;
   const bool known = has && ov_.mesh == mesh && ov_.which == which && ov_.version == version;
-  if (known != ov_.known) ov_.points_dirty = state_dirty_ = true;
+  if (known != ov_.known) ov_.points_dirty = changed_ = true;
   ov_.known = known;
   if (!has || known) return;
   // After the bind, not beside it: both run at the lowest priority on the

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "editor/app.hpp"
+#include "editor/ui_state.hpp"
 #include "editor/colormap.hpp"
 
 namespace cd::editor {

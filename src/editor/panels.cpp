@@ -3,13 +3,22 @@
 
 #include <imgui.h>
 
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
 #include "core/deformer.hpp"
-#include "editor/app.hpp"
+#include "editor/colormap.hpp"
+#include "editor/ui_state.hpp"
 
 namespace cd::editor {
+
+bool labelled_button(UiState& ui, const char* label, float width) {
+  const bool pressed = ImGui::Button(label, ImVec2(width * ui.ui_scale, 0));
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  ui.item_centres[label] = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+  return pressed;
+}
 
 void help_marker(const char* text) {
   ImGui::SameLine();
@@ -139,6 +148,60 @@ void draw_shortcuts(UiState& ui) {
     ImGui::EndTable();
   }
   ImGui::End();
+}
+
+void draw_bind_section(const Document& doc, UiState& ui, const BindService& bind, const BindFacts& facts,
+                       const std::function<void()>& bind_now, const std::function<void()>& cancel) {
+  if (doc.mode != Mode::VectorField) {
+    ImGui::TextDisabled("BIND");
+    if (ImGui::Button("Bind", ImVec2(80.0f * ui.ui_scale, 0))) bind_now();
+    ImGui::SameLine();
+    ImGui::Checkbox("auto-bind", &ui.auto_bind);
+    help_marker("Bind again whenever the method, its parameters or the cage change.");
+    if (bind.running()) {
+      // the stage on its own wrapped line: a centred bar label loses both ends
+      const std::string st = bind.stage();
+      ImGui::TextWrapped("%s", st.empty() ? bind.method().c_str() : st.c_str());
+      char label[64];
+      std::snprintf(label, sizeof label, "%.0f%%  %.1fs", bind.fraction() * 100.0, bind.elapsed());
+      ImGui::ProgressBar(static_cast<float>(bind.fraction()), ImVec2(-80.0f * ui.ui_scale, 0), label);
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel", ImVec2(-1, 0))) cancel();
+      if (bind.binding()) ImGui::TextDisabled("the previous binding stays in use meanwhile");
+    } else if (facts.usable) {
+      const Binding& b = *bind.binding();
+      ImGui::Text("Bound: %s, %.2f s", b.method.c_str(), bind.seconds());
+      if (!b.outside_note.empty() || !b.quad_note.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.8f, 0.4f, 1));
+        if (!b.outside_note.empty()) ImGui::TextWrapped("%s", b.outside_note.c_str());
+        if (!b.quad_note.empty()) ImGui::TextWrapped("%s", b.quad_note.c_str());
+        ImGui::PopStyleColor();
+      }
+    } else if (!bind.last_error().empty()) {
+      ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "Bind failed");
+    } else {
+      ImGui::TextDisabled("not bound");
+    }
+  }
+  if (facts.loading) {
+    const float sweep = static_cast<float>(std::fmod(facts.now, 1.0));
+    ImGui::ProgressBar(facts.load_fraction > 0.0 ? float(facts.load_fraction) : sweep, ImVec2(-1, 0),
+                       (facts.load_label + "...").c_str());
+  }
+  ImGui::Spacing();
+}
+
+void draw_display_section(UiState& ui) {
+  ImGui::TextDisabled("DISPLAY");
+  if (ImGui::RadioButton("Smooth", !ui.flat)) ui.flat = false;
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Flat", ui.flat)) ui.flat = true;
+  ImGui::SameLine();
+  ImGui::Checkbox("Wireframe", &ui.wireframe);
+  ImGui::Checkbox("Weight view", &ui.weight_view);
+  help_marker("Colours the mesh by the weight of the selected control points (summed): red positive, blue negative.");
+  ImGui::SameLine();
+  ImGui::Checkbox("Cage", &ui.show_control);
 }
 
 void draw_status_bar(const Document& doc, const UiState& ui, const StatusFacts& facts) {

@@ -4,6 +4,7 @@
 // its setters and never reach into App.
 #include <functional>
 
+#include "editor/bind_service.hpp"
 #include "editor/document.hpp"
 
 namespace cd::editor {
@@ -17,6 +18,10 @@ struct Actions {
   std::function<void(Mode)> set_mode;    // another method (binds, enters the vector-field mode, ...)
 };
 
+// A button (width 0: fitted to the label) whose centre goes to
+// ui.item_centres under its label, for the tests that click it.
+bool labelled_button(UiState& ui, const char* label, float width = 0.0f);
+
 // "(?)" on the current line, text as its tooltip.
 void help_marker(const char* text);
 
@@ -29,6 +34,25 @@ void draw_method_selector(const Document& doc, const UiState& ui, const Actions&
 // what it does, and a note when vector-field strokes sit on top. Not for the
 // vector-field mode, whose panel is the tool's (vfield.cpp).
 void draw_method_panel(Document& doc, UiState& ui, const Actions& act);
+
+// What the bind section shows beyond the bind service.
+struct BindFacts {
+  bool usable = false;          // the binding in use fits the scene
+  bool loading = false;         // files are being read
+  double load_fraction = 0.0;   // 0: unknown (the bar sweeps)
+  std::string load_label;       // what is being read ("Open", "Open cage", ...)
+  double now = 0.0;             // seconds, for the sweeping bar
+};
+
+// The bind section of the side panel (not in the vector-field mode): Bind,
+// auto-bind, then the running bind's stage, progress and Cancel, or the
+// binding in use with its notes, or why there is none; and the files being
+// read, if any.
+void draw_bind_section(const Document& doc, UiState& ui, const BindService& bind, const BindFacts& facts,
+                       const std::function<void()>& bind_now, const std::function<void()>& cancel);
+
+// The display section: shading, wireframe, the weight view, the cage.
+void draw_display_section(UiState& ui);
 
 // What the status bar shows beyond the document and the UI state.
 struct StatusFacts {

@@ -66,7 +66,7 @@ void App::workflow_frame() {
     autosaver_.emplace("", autosave_interval());
     // a screenshot run is not interactive: nothing to offer, nothing to save
     if (options_.screenshot_path.empty()) wf_.recoveries = find_recoveries();
-    state_dirty_ = true;
+    changed_ = true;
   }
   poll_auto_cage();
   poll_session();
@@ -110,7 +110,7 @@ void App::workflow_frame() {
       autosaver_->mark_changed();
     }
     saved_ = now;
-    state_dirty_ = true;
+    changed_ = true;
   }
 
   // autosave: at most one look a second while there are unsaved changes
@@ -119,7 +119,7 @@ void App::workflow_frame() {
       t - wf_.last_autosave_check >= std::min(1.0, autosave_interval())) {
     wf_.last_autosave_check = t;
     try {
-      if (autosaver_->tick(make_session(wf_.session_path, true), std::chrono::steady_clock::now())) state_dirty_ = true;
+      if (autosaver_->tick(make_session(wf_.session_path, true), std::chrono::steady_clock::now())) changed_ = true;
     } catch (const std::exception& e) {
       notify(std::string("Autosave failed: ") + e.what(), true);
     }
@@ -291,7 +291,7 @@ bool App::ask_before_replacing(const LoadedScene& loaded) {
   }
   if (!mesh_over_changes && !over_pose) return false;
   pending_install_ = loaded;
-  state_dirty_ = true;
+  changed_ = true;
   return true;
 }
 
@@ -328,13 +328,13 @@ void App::draw_replace_prompt() {
   }
   const float bx = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x),
               by = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
-  if (bx != wf_.discard_button[0] || by != wf_.discard_button[1]) state_dirty_ = true;  // the test hook sees it
+  if (bx != wf_.discard_button[0] || by != wf_.discard_button[1]) changed_ = true;  // the test hook sees it
   wf_.discard_button[0] = bx;
   wf_.discard_button[1] = by;
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(90 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) cancel = true;
   if (wf_.session_path.empty()) ImGui::TextDisabled("Cancel, then Ctrl+S, to save them first.");
-  if (proceed || cancel) state_dirty_ = true;
+  if (proceed || cancel) changed_ = true;
   if (proceed) {
     LoadedScene loaded = std::move(*pending_install_);
     pending_install_.reset();
@@ -439,7 +439,7 @@ void App::save_session_action(const std::string& path) {
   wf_.dirty = false;
   saved_ = take_snapshot();
   last_save_folder_ = fs::path(path).parent_path().string();
-  state_dirty_ = true;
+  changed_ = true;
   update_title();  // now, not next frame: the state file and the title agree
   notify("Saved the session " + path);
 }
@@ -478,7 +478,7 @@ void App::draw_recovery_prompt() {
         discard_recovery(recovery_control_path(r.path, false));
         discard_recovery(recovery_control_path(r.path, true));
       }
-      state_dirty_ = true;
+      changed_ = true;
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();

@@ -54,7 +54,7 @@ void App::set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> 
   auto mesh = doc_.mesh;
   lv_.findings_version = c.version;
   lv_.checker.start([mesh, rest](Progress&) { return check_rest(*rest, mesh->V); }, c.version);
-  state_dirty_ = true;
+  changed_ = true;
   lv_.ghost_dirty = true;
 }
 
@@ -62,7 +62,7 @@ void App::rest_mode_frame() {
   ControlState& c = doc_.cage;
   if (auto r = lv_.checker.poll()) {
     if (r->value && r->tag == c.version) lv_.findings = *r->value;
-    state_dirty_ = true;
+    changed_ = true;
   }
   if (!lv_.rest_mode || !c.valid() || !doc_.mesh || doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField ||
       parent_editing() || local_editing()) {
@@ -88,7 +88,7 @@ void App::rest_mode_frame() {
     if (same(lv_.rest_before, c.rest->points)) return;  // cancelled
     push_rest_edit(history_, lv_, lv_.rest_before, c.rest->points, "rest edit",
                    {lv_.binding_before, nullptr, lv_.posed_before, c.posed});
-    state_dirty_ = true;
+    changed_ = true;
   }
 }
 

@@ -124,7 +124,7 @@ void App::apply_session(const Session& s) {
   wf_.dirty = pending_from_recovery_;
   if (pending_from_recovery_) autosaver_->mark_changed();
   saved_ = take_snapshot();
-  state_dirty_ = true;
+  changed_ = true;
   notify(pending_from_recovery_ ? "Restored the unsaved work." : "Opened the session " + pending_session_path_);
 }
 

@@ -27,7 +27,7 @@ void App::toggle_soft_selection() {
     std::snprintf(text, sizeof text, "Soft selection on (radius %.3g).", r);
     notify(text);
   }
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::report_mirror_pairs() {
@@ -42,8 +42,7 @@ void App::report_mirror_pairs() {
   act("Mirror", [&] {
     const MatrixX3d& P = c.rest->points;
     const int a = std::clamp(ui_.mirror_axis, 0, 2);
-    const double tol = 1e-4 * std::max(1e-12, bounding_box(P).diagonal());
-    const MirrorMap map = find_mirror_pairs(P, a, mirror_plane_center(P, a), tol);
+    const MirrorMap map = shape_mirror_pairs(P, a);
     if (!map.complete()) notify(map.report(), true);
   });
 }

@@ -162,7 +162,7 @@ void App::note_state_changes() {
   const bool with_mesh = ui_.drag == UiState::Drag::None && !modal_.active();
   std::string print = state_json(false).dump();
   print += with_mesh ? " with the mesh" : " without the mesh";
-  if (print != state_written_) state_dirty_ = true;
+  if (print != state_written_) state_stale_ = true;
   state_print_ = std::move(print);
 }
 

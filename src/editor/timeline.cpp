@@ -38,7 +38,7 @@ void App::draw_timeline() {
 
 void App::set_frame(double f) {
   wf_.frame = int(std::floor(f + 1e-9));
-  state_dirty_ = true;
+  changed_ = true;
   if (doc_.track.empty() || !has_editable_control()) return;
   ControlState& c = bound_control();
   if (doc_.track.num_points() != c.size()) return;
@@ -59,7 +59,7 @@ void App::push_track_edit(KeyframeTrack after, std::string label) {
   doc_.set_track(std::move(after));
   push_history(std::move(e));
   ++track_edits_;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::set_key_action() {
@@ -88,7 +88,7 @@ void App::toggle_playback() {
     wf_.play_position = wf_.frame;
     wf_.play_clock = glfwGetTime();
   }
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 void App::advance_playback() {

@@ -56,7 +56,7 @@ void App::vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positio
   }
   if (nv > 0 && scene_.vf_positions.rows() == nv) scene_.vf_volume = mesh_volume(scene_.vf_positions, doc_.mesh->F);
   ++scene_.vf_positions_serial;
-  state_dirty_ = true;
+  changed_ = true;
 }
 
 // The base is what the session's replay starts from: the under control's
@@ -152,7 +152,7 @@ bool App::vf_handle_input() {
       }
       vf_.stroke = VfStroke{};
       vf_.before = MatrixX3d();
-      state_dirty_ = true;
+      changed_ = true;
       return true;
     }
     VfStep step;

@@ -1,0 +1,305 @@
+// The popups (src/editor/popups.hpp) and the selection section
+// (selection_panel.hpp) as free functions over the UI state, drawn by a Dear
+// ImGui context with no window, no GL and no App: the mouse and keys are fed
+// to ImGui's input the way the GLFW backend would. Checks what each popup
+// opens on, that a choice runs its action exactly once and after the popup
+// closed, that Escape dismisses without running any, and that the rotate and
+// scale fields apply R S with R = Rz Ry Rx, checked against rotations worked
+// out by hand, and show what they apply.
+#include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/cage.hpp"
+#include "editor/popups.hpp"
+#include "editor/selection_panel.hpp"
+#include "editor/ui_state.hpp"
+
+namespace {
+
+using cd::editor::PopupActions;
+using cd::editor::UiState;
+
+constexpr int kEscape = 256, kEnter = 257, kPadEnter = 335;  // the GLFW key codes ImGui is mapped to
+
+// One ImGui context, frames drawn with draw() and no renderer.
+class Headless {
+ public:
+  Headless() {
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(1280, 800);
+    io.IniFilename = nullptr;
+    io.DeltaTime = 1.0f / 60.0f;
+    io.KeyMap[ImGuiKey_Escape] = kEscape;
+    io.KeyMap[ImGuiKey_Enter] = kEnter;
+    io.KeyMap[ImGuiKey_KeyPadEnter] = kPadEnter;
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  }
+  ~Headless() { ImGui::DestroyContext(); }
+  Headless(const Headless&) = delete;
+  Headless& operator=(const Headless&) = delete;
+
+  // One frame: draw, then the name of the modal on top (empty: none).
+  std::string frame(const std::function<void()>& draw) {
+    ImGui::NewFrame();
+    draw();
+    const ImGuiWindow* top = ImGui::GetTopMostPopupModal();
+    const std::string name = top ? top->Name : "";
+    ImGui::Render();
+    return name;
+  }
+  // A key pressed for one frame, then released.
+  std::string key(int code, const std::function<void()>& draw) {
+    ImGui::GetIO().KeysDown[code] = true;
+    frame(draw);
+    ImGui::GetIO().KeysDown[code] = false;
+    return frame(draw);
+  }
+  // A left click at p: hover, press, release (ImGui's buttons act on release).
+  std::string click(std::array<float, 2> p, const std::function<void()>& draw) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(p[0], p[1]);
+    frame(draw);
+    io.MouseDown[0] = true;
+    frame(draw);
+    io.MouseDown[0] = false;
+    return frame(draw);
+  }
+};
+
+// Counts each action's calls, the paths given, and whether a modal was open
+// when it ran.
+struct Recorder {
+  std::map<std::string, int> calls;
+  std::vector<std::string> paths;
+  bool ran_inside_a_modal = false;
+  std::function<void()> count(const char* name) {
+    return [this, name] {
+      ++calls[name];
+      ran_inside_a_modal |= ImGui::GetTopMostPopupModal() != nullptr;
+    };
+  }
+  std::function<void(const std::string&)> count_path(const char* name) {
+    return [this, name](const std::string& p) {
+      ++calls[name];
+      paths.push_back(p);
+      ran_inside_a_modal |= ImGui::GetTopMostPopupModal() != nullptr;
+    };
+  }
+  PopupActions actions() {
+    return {count("lattice"), count("box"), count("make"), count("browse"),
+            count_path("mesh"), count_path("cage"), count_path("pose")};
+  }
+  int total() const {
+    int n = 0;
+    for (const auto& [name, c] : calls) n += c;
+    return n;
+  }
+};
+
+TEST(Panels, NoCageOffersEveryWayAndEscapeTakesNone) {
+  Headless im;
+  UiState ui;
+  Recorder rec;
+  const PopupActions act = rec.actions();
+  const auto draw = [&] { cd::editor::draw_popups(ui, false, act); };
+  EXPECT_EQ(im.frame(draw), "");  // nothing asked
+  ui.prompt_no_cage = true;
+  EXPECT_EQ(im.frame(draw), "No cage");
+  EXPECT_FALSE(ui.prompt_no_cage);  // asked once
+  EXPECT_EQ(im.frame(draw), "No cage");
+  for (const char* b : {"FFD lattice around the mesh", "Enclosing box cage (MVC)", "Make cage (automatic, then MVC)",
+                        "Open a cage file...", "Close"})
+    EXPECT_EQ(ui.item_centres.count(b), 1u) << b;
+  EXPECT_EQ(im.key(kEscape, draw), "");
+  EXPECT_EQ(rec.total(), 0);
+  EXPECT_EQ(im.frame(draw), "");  // and it does not come back by itself
+}
+
+TEST(Panels, NoCageWaitsForTheErrorAndTheFileBrowser) {
+  Headless im;
+  UiState ui;
+  Recorder rec;
+  const PopupActions act = rec.actions();
+  bool browser = true;
+  const auto draw = [&] { cd::editor::draw_popups(ui, browser, act); };
+  ui.prompt_no_cage = true;
+  EXPECT_EQ(im.frame(draw), "");
+  EXPECT_TRUE(ui.prompt_no_cage);  // still to ask
+  browser = false;
+  ui.error_pending = true;
+  ui.error_message = "mesh.obj: line 3: a face refers to vertex 9 of 4.";
+  EXPECT_EQ(im.frame(draw), "Error");
+  EXPECT_TRUE(ui.prompt_no_cage);
+  EXPECT_EQ(im.key(kEnter, draw), "No cage");  // OK by Enter, then the question
+  EXPECT_FALSE(ui.error_pending);
+  EXPECT_EQ(rec.total(), 0);
+}
+
+TEST(Panels, ANoCageChoiceRunsOnceAfterThePopupClosed) {
+  for (const auto& [label, action] : std::vector<std::pair<std::string, std::string>>{
+           {"FFD lattice around the mesh", "lattice"},
+           {"Enclosing box cage (MVC)", "box"},
+           {"Make cage (automatic, then MVC)", "make"},
+           {"Open a cage file...", "browse"}}) {
+    Headless im;
+    UiState ui;
+    Recorder rec;
+    const PopupActions act = rec.actions();
+    const auto draw = [&] { cd::editor::draw_popups(ui, false, act); };
+    ui.prompt_no_cage = true;
+    im.frame(draw);
+    im.frame(draw);  // laid out: the auto-resized window is placed on its second frame
+    ASSERT_EQ(ui.item_centres.count(label), 1u) << label;
+    EXPECT_EQ(im.click(ui.item_centres[label], draw), "") << label;
+    EXPECT_EQ(rec.calls[action], 1) << label;
+    EXPECT_EQ(rec.total(), 1) << label;
+    EXPECT_FALSE(rec.ran_inside_a_modal) << label;
+  }
+}
+
+TEST(Panels, ADroppedFileOpensAsTheButtonSaysOrNotAtAllOnEscape) {
+  Headless im;
+  UiState ui;
+  Recorder rec;
+  const PopupActions act = rec.actions();
+  const auto draw = [&] { cd::editor::draw_popups(ui, false, act); };
+  ui.dropped_path = "/data/scans/arm posed.obj";
+  EXPECT_EQ(im.frame(draw), "Open dropped file");
+  EXPECT_EQ(im.key(kEscape, draw), "");
+  EXPECT_TRUE(ui.dropped_path.empty());
+  EXPECT_EQ(rec.total(), 0);
+
+  for (const auto& [label, action] : std::vector<std::pair<std::string, std::string>>{
+           {"Mesh", "mesh"}, {"Cage / lattice", "cage"}, {"Pose", "pose"}}) {
+    ui.dropped_path = "/data/scans/arm posed.obj";
+    im.frame(draw);
+    im.frame(draw);
+    ASSERT_EQ(ui.item_centres.count(label), 1u) << label;
+    EXPECT_EQ(im.click(ui.item_centres[label], draw), "") << label;
+    EXPECT_EQ(rec.calls[action], 1) << label;
+    EXPECT_TRUE(ui.dropped_path.empty()) << label;
+  }
+  EXPECT_EQ(rec.total(), 3);
+  EXPECT_EQ(rec.paths, std::vector<std::string>(3, "/data/scans/arm posed.obj"));
+  EXPECT_FALSE(rec.ran_inside_a_modal);
+}
+
+TEST(Panels, TheErrorStaysUntilOkEnterOrEscape) {
+  for (int way = 0; way < 4; ++way) {
+    Headless im;
+    UiState ui;
+    Recorder rec;
+    const PopupActions act = rec.actions();
+    const auto draw = [&] { cd::editor::draw_popups(ui, false, act); };
+    ui.error_pending = true;
+    ui.error_message = "cage.obj: the cage is not closed (edge 3-7 has one face). Close it or use a lattice.";
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(im.frame(draw), "Error");
+    EXPECT_TRUE(ui.error_pending);
+    std::string after;
+    if (way == 0) after = im.click(ui.item_centres["OK"], draw);
+    if (way == 1) after = im.key(kEnter, draw);
+    if (way == 2) after = im.key(kPadEnter, draw);
+    if (way == 3) after = im.key(kEscape, draw);
+    EXPECT_EQ(after, "") << way;
+    EXPECT_FALSE(ui.error_pending) << way;
+    EXPECT_EQ(rec.total(), 0);
+  }
+}
+
+// linear * p, for the hand-made cases.
+glm::dvec3 times(const cd::editor::GizmoTransform& T, glm::dvec3 p) { return T.linear * p; }
+
+void expect_near(glm::dvec3 a, glm::dvec3 b, const char* what) {
+  EXPECT_LT(glm::length(a - b), 1e-6) << what << ": (" << a.x << ", " << a.y << ", " << a.z << ") against (" << b.x
+                                      << ", " << b.y << ", " << b.z << ")";
+}
+
+TEST(Panels, TheFieldsApplyRzRyRxAfterTheScale) {
+  UiState ui;
+  ui.rotate_deg[2] = 90.0f;
+  ui.scale[0] = 2.0f;
+  const cd::editor::GizmoTransform A = cd::editor::fields_transform(ui);
+  expect_near(times(A, {1, 0, 0}), {0, 2, 0}, "x scaled by 2, then turned 90 degrees about z");
+  expect_near(times(A, {0, 1, 0}), {-1, 0, 0}, "y turned about z");
+  expect_near(A.translation, {0, 0, 0}, "no translation");
+  ui.rotate_deg[0] = 90.0f;  // now Rz(90) Rx(90) diag(2, 1, 1)
+  const cd::editor::GizmoTransform B = cd::editor::fields_transform(ui);
+  expect_near(times(B, {0, 1, 0}), {0, 0, 1}, "y to z about x, then z stays");
+  expect_near(times(B, {1, 0, 0}), {0, 2, 0}, "x stays about x, then to y about z");
+  ui = UiState{};
+  ui.rotate_deg[1] = 90.0f;
+  expect_near(times(cd::editor::fields_transform(ui), {0, 0, 1}), {1, 0, 0}, "z to x about y");
+}
+
+TEST(Panels, TheFieldsShowTheTransformTheyApply) {
+  int checked = 0;
+  for (const float x : {-150.0f, -30.0f, 0.0f, 45.0f, 170.0f})
+    for (const float y : {-80.0f, -10.0f, 0.0f, 60.0f})
+      for (const float z : {-120.0f, 0.0f, 15.0f, 90.0f})
+        for (const float s : {0.25f, 1.0f, 3.0f}) {
+          UiState set;
+          set.rotate_deg[0] = x, set.rotate_deg[1] = y, set.rotate_deg[2] = z;
+          set.scale[0] = s, set.scale[1] = 1.5f, set.scale[2] = 1.0f / s;
+          const cd::editor::GizmoTransform T = cd::editor::fields_transform(set);
+          UiState shown;
+          cd::editor::show_in_fields(shown, T);
+          for (int k = 0; k < 3; ++k) {
+            EXPECT_NEAR(shown.rotate_deg[k], set.rotate_deg[k], 1e-3) << x << " " << y << " " << z;
+            EXPECT_NEAR(shown.scale[k], set.scale[k], 1e-5) << x << " " << y << " " << z;
+          }
+          const cd::editor::GizmoTransform again = cd::editor::fields_transform(shown);
+          for (int c = 0; c < 3; ++c) expect_near(again.linear[c], T.linear[c], "the shown fields applied");
+          ++checked;
+        }
+  EXPECT_EQ(checked, 5 * 4 * 4 * 3);
+}
+
+TEST(Panels, ApplyRotateScaleAsksOnceForTheFieldsTransform) {
+  Headless im;
+  UiState ui;
+  cd::editor::ControlState c;
+  c.rest = std::make_shared<cd::Control>(cd::make_box_cage(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1), 1));
+  c.posed = c.rest->points;
+  c.selected.assign(c.size(), 0);
+  cd::editor::GizmoMode mode = cd::editor::GizmoMode::Translate;
+  std::vector<cd::editor::GizmoTransform> asked;
+  int moves = 0;
+  cd::editor::SelectionActions act;
+  act.move_centre = [&](const glm::dvec3&) { ++moves; };
+  act.move_done = [&] { ++moves; };
+  act.rotate_scale = [&](const cd::editor::GizmoTransform& T) { asked.push_back(T); };
+  const auto draw = [&] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(330, 780));
+    ImGui::Begin("##side");
+    cd::editor::draw_selection_section(c, ui, mode, {}, act);
+    ImGui::End();
+  };
+  im.frame(draw);
+  EXPECT_EQ(ui.item_centres.count("Apply rotate + scale"), 0u);  // nothing selected: no fields
+  c.selected[3] = 1;
+  ui.rotate_deg[2] = 90.0f;
+  ui.scale[0] = 2.0f;
+  im.frame(draw);
+  ASSERT_EQ(ui.item_centres.count("Apply rotate + scale"), 1u);
+  im.click(ui.item_centres["Apply rotate + scale"], draw);
+  ASSERT_EQ(asked.size(), 1u);
+  expect_near(times(asked[0], {1, 0, 0}), {0, 2, 0}, "the fields' transform");
+  EXPECT_EQ(moves, 0);
+  EXPECT_EQ(mode, cd::editor::GizmoMode::Translate);
+}
+
+}  // namespace
