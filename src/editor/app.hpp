@@ -217,7 +217,6 @@ class App {
   glm::dvec3 pivot_point() const;  // what rotate and scale turn about
   bool gizmo_shortcut(const KeyEvent& k);  // L: local/world axes; period: the next pivot
   bool place_cursor(glm::dvec2 mouse);     // the 3D cursor where the mouse ray hits the mesh
-  void draw_gizmo_options();
   void draw_cursor();
   void select_all(bool on);
   void selection_changed();
@@ -360,7 +359,6 @@ class App {
   // automatic cage (autocage_action.cpp)
   void make_auto_cage_action();
   void poll_auto_cage();
-  void draw_auto_cage_controls();  // the button beside "Box cage", its progress bar and Cancel
   // sessions, autosave, recovery (project.cpp)
   Session make_session(const std::string& session_path, bool recovery);
   void save_session_action(const std::string& path);

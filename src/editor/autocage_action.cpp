@@ -41,30 +41,4 @@ void App::poll_auto_cage() {
   });
 }
 
-void App::draw_auto_cage_controls() {
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!doc_.mesh || auto_cage_task_.running());
-  if (ImGui::Button("Make cage")) act("Make cage", [&] { make_auto_cage_action(); });
-  wf_.auto_cage_button[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
-  wf_.auto_cage_button[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
-  ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("An automatic cage of at most %d vertices enclosing the mesh.", wf_.auto_cage_vertices);
-  ImGui::SetNextItemWidth(-110.0f * ui_.ui_scale);
-  ImGui::SliderInt("cage vertices", &wf_.auto_cage_vertices, 8, 1000);
-  if (auto_cage_task_.running()) {
-    const double f = auto_cage_task_.fraction();
-    char label[128];
-    const std::string st = auto_cage_task_.stage();
-    std::snprintf(label, sizeof label, "%s %.0f%%  %.1fs", st.empty() ? "cage" : st.c_str(), f * 100.0,
-                  auto_cage_task_.elapsed());
-    ImGui::ProgressBar(static_cast<float>(f), ImVec2(-80.0f * ui_.ui_scale, 0), label);
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel##cage", ImVec2(-1, 0))) {
-      auto_cage_task_.cancel();
-      notify("Make cage: cancelled.");
-    }
-  }
-}
-
 }  // namespace cd::editor

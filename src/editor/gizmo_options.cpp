@@ -1,6 +1,6 @@
 // The gizmo's orientation (world or local axes) and pivot (median point,
-// bounding-box centre or the 3D cursor), as Blender has them: the panel's
-// toggles, their keys (L, period), the 3D cursor (Shift+right click on the
+// bounding-box centre or the 3D cursor), as Blender has them: their keys (L,
+// period; the panel's toggles are in selection_panel.cpp), the 3D cursor (Shift+right click on the
 // mesh) and the frame and centre the gizmo and the modal transforms use.
 #include <imgui.h>
 
@@ -13,10 +13,6 @@
 #include "editor/app.hpp"
 
 namespace cd::editor {
-
-namespace {
-const char* const kPivotNames[] = {"median point", "bounding box centre", "3D cursor"};
-}
 
 glm::dmat3 App::gizmo_frame() const { return ui_.local_axes ? selection_frame() : glm::dmat3(1.0); }
 
@@ -83,22 +79,6 @@ bool App::place_cursor(glm::dvec2 mouse) {
   ui_.cursor = hit;
   ui_.cursor_set = true;
   return true;
-}
-
-void App::draw_gizmo_options() {
-  ImGui::TextUnformatted("axes");
-  ImGui::SameLine();
-  if (ImGui::RadioButton("world", !ui_.local_axes)) ui_.local_axes = false;
-  ImGui::SameLine();
-  if (ImGui::RadioButton("local", ui_.local_axes)) ui_.local_axes = true;
-  ImGui::SameLine();
-  ImGui::TextDisabled("L");
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Local: the gizmo's z axis is the selected vertices' mean normal.");
-  ImGui::SetNextItemWidth(170.0f * ui_.ui_scale);
-  ImGui::Combo("pivot (.)", &ui_.pivot, kPivotNames, 3);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("What rotate and scale turn about; the 3D cursor sits where Shift+right click hits the mesh.");
 }
 
 void App::draw_cursor() {

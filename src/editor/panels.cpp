@@ -3,6 +3,7 @@
 
 #include <imgui.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -148,6 +149,35 @@ void draw_shortcuts(UiState& ui) {
     ImGui::EndTable();
   }
   ImGui::End();
+}
+
+void draw_cage_buttons(const Document& doc, UiState& ui, WorkflowUi& wf, const CageProgress& making,
+                       const CageActions& act) {
+  if (doc.mode == Mode::Ffd || doc.mode == Mode::VectorField) return;
+  if (labelled_button(ui, "Box cage")) act.box_cage();
+  ImGui::SameLine();
+  if (labelled_button(ui, "Open cage...")) act.browse_cage();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!doc.mesh || making.running);
+  if (labelled_button(ui, "Make cage")) act.make_cage();
+  const std::array<float, 2> centre = ui.item_centres["Make cage"];
+  wf.auto_cage_button[0] = centre[0];
+  wf.auto_cage_button[1] = centre[1];
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("An automatic cage of at most %d vertices enclosing the mesh.", wf.auto_cage_vertices);
+  ImGui::SetNextItemWidth(-110.0f * ui.ui_scale);
+  ImGui::SliderInt("cage vertices", &wf.auto_cage_vertices, 8, 1000);
+  if (making.running) {
+    char label[128];
+    std::snprintf(label, sizeof label, "%s %.0f%%  %.1fs", making.stage.empty() ? "cage" : making.stage.c_str(),
+                  making.fraction * 100.0, making.elapsed);
+    ImGui::ProgressBar(static_cast<float>(making.fraction), ImVec2(-80.0f * ui.ui_scale, 0), label);
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel##cage", ImVec2(-1, 0))) act.cancel_make();
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    ui.item_centres["Cancel##cage"] = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+  }
 }
 
 void draw_bind_section(const Document& doc, UiState& ui, const BindService& bind, const BindFacts& facts,

@@ -10,6 +10,7 @@
 namespace cd::editor {
 
 struct UiState;
+struct WorkflowUi;
 
 // What a panel may ask the application to do.
 struct Actions {
@@ -34,6 +35,27 @@ void draw_method_selector(const Document& doc, const UiState& ui, const Actions&
 // what it does, and a note when vector-field strokes sit on top. Not for the
 // vector-field mode, whose panel is the tool's (vfield.cpp).
 void draw_method_panel(Document& doc, UiState& ui, const Actions& act);
+
+// The automatic cage while it is made (its task), for the cage buttons.
+struct CageProgress {
+  bool running = false;
+  double fraction = 0.0;  // 0 to 1
+  std::string stage;      // empty: not known yet
+  double elapsed = 0.0;   // seconds
+};
+
+// What the cage buttons may ask the application to do.
+struct CageActions {
+  std::function<void()> box_cage, browse_cage, make_cage, cancel_make;
+};
+
+// In the cage modes (not FFD, not the vector field): "Box cage", "Open
+// cage..." and "Make cage" (disabled without a mesh and while a cage is made;
+// its centre goes to wf.auto_cage_button for tests and to ui.item_centres)
+// with the vertex budget wf.auto_cage_vertices, then while a cage is made its
+// stage, progress and Cancel.
+void draw_cage_buttons(const Document& doc, UiState& ui, WorkflowUi& wf, const CageProgress& making,
+                       const CageActions& act);
 
 // What the bind section shows beyond the bind service.
 struct BindFacts {

@@ -43,6 +43,21 @@ void show_in_fields(UiState& ui, const GizmoTransform& T) {
 
 namespace {
 
+void gizmo_options(UiState& ui) {
+  ImGui::TextUnformatted("axes");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("world", !ui.local_axes)) ui.local_axes = false;
+  ImGui::SameLine();
+  if (ImGui::RadioButton("local", ui.local_axes)) ui.local_axes = true;
+  ImGui::SameLine();
+  ImGui::TextDisabled("L");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Local: the gizmo's z axis is the selected vertices' mean normal.");
+  ImGui::SetNextItemWidth(170.0f * ui.ui_scale);
+  ImGui::Combo("pivot (.)", &ui.pivot, kPivotNames, 3);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("What rotate and scale turn about; the 3D cursor sits where Shift+right click hits the mesh.");
+}
+
 void soft_and_mirror(const ControlState& c, UiState& ui, double scene_radius) {
   // room for the label and the help marker after it
   ImGui::SetNextItemWidth(-(ImGui::CalcTextSize("soft radius (?)").x + 2.0f * ImGui::GetStyle().ItemSpacing.x));
@@ -80,7 +95,7 @@ void draw_selection_section(const ControlState& c, UiState& ui, GizmoMode& mode,
   if (ImGui::RadioButton("Rotate (E)", mode == GizmoMode::Rotate)) mode = GizmoMode::Rotate;
   ImGui::SameLine();
   if (ImGui::RadioButton("Scale (T)", mode == GizmoMode::Scale)) mode = GizmoMode::Scale;
-  if (act.gizmo_options) act.gizmo_options();
+  gizmo_options(ui);
   if (c.num_selected() > 0) {
     const glm::dvec3 centre = facts.centre;
     float pos[3] = {float(centre.x), float(centre.y), float(centre.z)};

@@ -38,10 +38,10 @@ struct SelectionActions {
   std::function<void(const glm::dvec3&)> move_centre;
   std::function<void()> move_done;
   std::function<void(const GizmoTransform&)> rotate_scale;  // one edit: T about the pivot
-  std::function<void()> gizmo_options;  // the orientation and pivot controls, after the mode
 };
 
-// The count selected, the gizmo mode (mode), the centre field, the rotate and
+// The count selected, the gizmo mode (mode), its axes (world or local) and
+// pivot (ui.local_axes, ui.pivot), the centre field, the rotate and
 // scale fields with "Apply rotate + scale" (its centre goes to
 // ui.item_centres), the soft selection, the mirror with the count of points
 // its rest shape leaves unpaired (shape_mirror_pairs), the undo depth.

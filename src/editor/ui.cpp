@@ -106,12 +106,16 @@ void App::draw_side_panel() {
   // ---- parameters of the mode
   if (doc_.mode == Mode::VectorField) vf_draw_panel();
   else draw_method_panel(doc_, ui_, actions);
-  if (doc_.mode != Mode::Ffd && doc_.mode != Mode::VectorField) {
-    if (ImGui::Button("Box cage")) act("Box cage", [&] { make_box_cage_action(); });
-    ImGui::SameLine();
-    if (ImGui::Button("Open cage...")) open_browser(FilePurpose::OpenCage);
-    draw_auto_cage_controls();
-  }
+  draw_cage_buttons(doc_, ui_, wf_,
+                    {auto_cage_task_.running(), auto_cage_task_.fraction(), auto_cage_task_.stage(),
+                     auto_cage_task_.elapsed()},
+                    {[this] { act("Box cage", [&] { make_box_cage_action(); }); },
+                     [this] { open_browser(FilePurpose::OpenCage); },
+                     [this] { act("Make cage", [&] { make_auto_cage_action(); }); },
+                     [this] {
+                       auto_cage_task_.cancel();
+                       notify("Make cage: cancelled.");
+                     }});
   ImGui::Spacing();
 
   draw_bind_section(doc_, ui_, bind_,
@@ -139,7 +143,6 @@ void App::draw_side_panel() {
       apply_transform(pose_edit_.before(), T, pivot_point());
       commit_pose_edit("Rotate/scale");
     };
-    a.gizmo_options = [this] { draw_gizmo_options(); };
     draw_selection_section(active(), ui_, gizmo_.mode, f, a);
   }
   ImGui::Spacing();

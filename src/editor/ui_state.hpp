@@ -17,6 +17,9 @@
 
 namespace cd::editor {
 
+// What rotate and scale turn about (UiState::pivot).
+inline constexpr const char* kPivotNames[3] = {"median point", "bounding box centre", "3D cursor"};
+
 // Where the last frame's time went, in milliseconds (the status bar).
 struct FrameTimes {
   double ui_ms = 0, deform_ms = 0, upload_ms = 0, scene_ms = 0, imgui_ms = 0, swap_ms = 0;
@@ -36,7 +39,7 @@ struct UiState {
   float grid_field[2] = {0, 0};  // centre of the harmonic grid slider (window pixels; tests)
   // the gizmo's axes and pivot (gizmo_options.cpp)
   bool local_axes = false;  // the selection's normal frame instead of the world's
-  int pivot = 0;            // 0 median point, 1 bounding-box centre, 2 the 3D cursor
+  int pivot = 0;            // an index into kPivotNames
   glm::dvec3 cursor{0.0};   // the 3D cursor (Shift+right click on the mesh)
   bool cursor_set = false;
   float rotate_deg[3] = {0, 0, 0};

@@ -1,5 +1,5 @@
-// The popups (src/editor/popups.hpp) and the selection section
-// (selection_panel.hpp) as free functions over the UI state, drawn by a Dear
+// The popups (src/editor/popups.hpp), the cage buttons (panels.hpp) and the
+// selection section (selection_panel.hpp) as free functions over the UI state, drawn by a Dear
 // ImGui context with no window, no GL and no App: the mouse and keys are fed
 // to ImGui's input the way the GLFW backend would. Checks what each popup
 // opens on, that a choice runs its action exactly once and after the popup
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/cage.hpp"
+#include "editor/panels.hpp"
 #include "editor/popups.hpp"
 #include "editor/selection_panel.hpp"
 #include "editor/ui_state.hpp"
@@ -300,6 +301,49 @@ TEST(Panels, ApplyRotateScaleAsksOnceForTheFieldsTransform) {
   expect_near(times(asked[0], {1, 0, 0}), {0, 2, 0}, "the fields' transform");
   EXPECT_EQ(moves, 0);
   EXPECT_EQ(mode, cd::editor::GizmoMode::Translate);
+}
+
+TEST(Panels, MakeCageWaitsForAMeshAndForTheCageBeingMade) {
+  Headless im;
+  UiState ui;
+  cd::editor::WorkflowUi wf;
+  cd::editor::Document doc;
+  cd::editor::CageProgress making;
+  std::map<std::string, int> calls;
+  const cd::editor::CageActions act{[&] { ++calls["box"]; }, [&] { ++calls["browse"]; }, [&] { ++calls["make"]; },
+                                    [&] { ++calls["cancel"]; }};
+  const auto draw = [&] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(330, 780));
+    ImGui::Begin("##side");
+    cd::editor::draw_cage_buttons(doc, ui, wf, making, act);
+    ImGui::End();
+  };
+  im.frame(draw);
+  ASSERT_EQ(ui.item_centres.count("Make cage"), 1u);
+  EXPECT_FLOAT_EQ(wf.auto_cage_button[0], ui.item_centres["Make cage"][0]);  // where the Xvfb tests click
+  EXPECT_FLOAT_EQ(wf.auto_cage_button[1], ui.item_centres["Make cage"][1]);
+  im.click(ui.item_centres["Make cage"], draw);
+  EXPECT_EQ(calls["make"], 0);  // no mesh: disabled
+  auto mesh = std::make_shared<cd::Mesh>();
+  mesh->V = cd::MatrixX3d::Random(8, 3);
+  doc.set_mesh(mesh, "m.obj");
+  im.click(ui.item_centres["Make cage"], draw);
+  EXPECT_EQ(calls["make"], 1);
+  making = {true, 0.4, "voxelising", 1.5};
+  im.frame(draw);
+  ASSERT_EQ(ui.item_centres.count("Cancel##cage"), 1u);
+  im.click(ui.item_centres["Make cage"], draw);
+  EXPECT_EQ(calls["make"], 1);  // one is being made: disabled
+  im.click(ui.item_centres["Cancel##cage"], draw);
+  EXPECT_EQ(calls["cancel"], 1);
+  im.click(ui.item_centres["Open cage..."], draw);
+  EXPECT_EQ(calls["browse"], 1);
+  EXPECT_EQ(calls["box"], 0);
+  doc.set_mode(cd::editor::Mode::Ffd);  // the lattice mode has no cage buttons
+  ui.item_centres.clear();
+  im.frame(draw);
+  EXPECT_TRUE(ui.item_centres.empty());
 }
 
 }  // namespace
