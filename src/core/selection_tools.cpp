@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/errors.hpp"
+#include "core/geometry.hpp"
 
 namespace cd {
 
@@ -90,8 +91,7 @@ double mirror_plane_center(const MatrixX3d& points, int axis) {
 MirrorMap shape_mirror_pairs(const MatrixX3d& points, int axis) {
   if (axis < 0 || axis > 2)
     throw InvalidInput("the mirror axis must be X, Y or Z (0, 1 or 2), got " + std::to_string(axis) + ".");
-  double diagonal = 0.0;
-  if (points.rows() > 0) diagonal = (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
+  const double diagonal = points.rows() > 0 ? bounding_box(points).diagonal() : 0.0;
   return find_mirror_pairs(points, axis, mirror_plane_center(points, axis), 1e-4 * std::max(1e-12, diagonal));
 }
 
