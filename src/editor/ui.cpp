@@ -130,9 +130,8 @@ void App::draw_side_panel() {
     f.undo = history_.undo_size();
     f.redo = history_.redo_size();
     SelectionActions a;
-    a.move_centre = [this](const glm::dvec3& to) {
+    a.move_centre = [this, centre = f.centre](const glm::dvec3& to) {  // this frame's centre, as shown
       if (!pose_edit_.active()) begin_pose_edit();
-      const glm::dvec3 centre = selection_centre();
       GizmoTransform T;
       T.translation = to - centre;
       apply_transform(active().posed, T, centre);
