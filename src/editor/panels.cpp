@@ -14,10 +14,14 @@
 
 namespace cd::editor {
 
+void note_item_centre(UiState& ui, const char* name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  ui.item_centres[name] = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+}
+
 bool labelled_button(UiState& ui, const char* label, float width) {
   const bool pressed = ImGui::Button(label, ImVec2(width * ui.ui_scale, 0));
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  ui.item_centres[label] = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+  note_item_centre(ui, label);
   return pressed;
 }
 
@@ -160,9 +164,6 @@ void draw_cage_buttons(const Document& doc, UiState& ui, WorkflowUi& wf, const C
   ImGui::SameLine();
   ImGui::BeginDisabled(!doc.mesh || making.running);
   if (labelled_button(ui, "Make cage")) act.make_cage();
-  const std::array<float, 2> centre = ui.item_centres["Make cage"];
-  wf.auto_cage_button[0] = centre[0];
-  wf.auto_cage_button[1] = centre[1];
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("An automatic cage of at most %d vertices enclosing the mesh.", wf.auto_cage_vertices);
@@ -175,8 +176,7 @@ void draw_cage_buttons(const Document& doc, UiState& ui, WorkflowUi& wf, const C
     ImGui::ProgressBar(static_cast<float>(making.fraction), ImVec2(-80.0f * ui.ui_scale, 0), label);
     ImGui::SameLine();
     if (ImGui::Button("Cancel##cage", ImVec2(-1, 0))) act.cancel_make();
-    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    ui.item_centres["Cancel##cage"] = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+    note_item_centre(ui, "Cancel##cage");
   }
 }
 

@@ -19,6 +19,9 @@ struct Actions {
   std::function<void(Mode)> set_mode;    // another method (binds, enters the vector-field mode, ...)
 };
 
+// The last drawn item's centre, in screen pixels, to ui.item_centres[name].
+void note_item_centre(UiState& ui, const char* name);
+
 // A button (width 0: fitted to the label) whose centre goes to
 // ui.item_centres under its label, for the tests that click it.
 bool labelled_button(UiState& ui, const char* label, float width = 0.0f);
@@ -51,7 +54,7 @@ struct CageActions {
 
 // In the cage modes (not FFD, not the vector field): "Box cage", "Open
 // cage..." and "Make cage" (disabled without a mesh and while a cage is made;
-// its centre goes to wf.auto_cage_button for tests and to ui.item_centres)
+// its centre goes to ui.item_centres for the tests)
 // with the vertex budget wf.auto_cage_vertices, then while a cage is made its
 // stage, progress and Cancel.
 void draw_cage_buttons(const Document& doc, UiState& ui, WorkflowUi& wf, const CageProgress& making,

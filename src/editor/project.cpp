@@ -18,6 +18,7 @@
 #include "core/lattice.hpp"
 #include "editor/app.hpp"
 #include "editor/autosave_interval.hpp"
+#include "editor/panels.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
@@ -240,15 +241,15 @@ void App::workflow_state(json& j) const {
                   {"recoveries", rec},
                   {"autosaved", autosaver_ ? autosaver_->last_written() : std::string()},
                   {"replace_pending", pending_install_.has_value()},
-                  {"discard_button", {wf_.discard_button[0], wf_.discard_button[1]}}};
+                  {"discard_button", ui_.centre("Discard and open")}};
   json keys = json::array();
   for (const auto& k : doc_.track.keys()) keys.push_back(k.frame);
   j["timeline"] = {{"frame", wf_.frame}, {"keys", keys}, {"playing", wf_.playing},
                    {"exporting", sequence_task_.running()},
-                   {"export_button", {wf_.export_button[0], wf_.export_button[1]}}};
+                   {"export_button", ui_.centre("Export sequence...")}};
   j["soft_radius"] = ui_.soft_radius;
   j["auto_cage"] = {{"running", auto_cage_task_.running()},
-                    {"button", {wf_.auto_cage_button[0], wf_.auto_cage_button[1]}}};
+                    {"button", ui_.centre("Make cage")}};
   j["control_source"] = has_editable_control() ? active().source : std::string();
   j["vf"] = {{"strokes", doc_.vf_strokes.size()},
              {"under", mode_info(vf_under_).method},
@@ -326,11 +327,9 @@ void App::draw_replace_prompt() {
     if (autosaver_ && mesh) autosaver_->mark_saved();  // the user gave these changes up
     proceed = true;
   }
-  const float bx = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x),
-              by = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
-  if (bx != wf_.discard_button[0] || by != wf_.discard_button[1]) changed_ = true;  // the test hook sees it
-  wf_.discard_button[0] = bx;
-  wf_.discard_button[1] = by;
+  const std::array<float, 2> was = ui_.centre("Discard and open");
+  note_item_centre(ui_, "Discard and open");
+  if (ui_.centre("Discard and open") != was) changed_ = true;  // one more frame, so the test hook sees it
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(90 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) cancel = true;
   if (wf_.session_path.empty()) ImGui::TextDisabled("Cancel, then Ctrl+S, to save them first.");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "editor/panels.hpp"
 #include "editor/ui_state.hpp"
 
 namespace cd::editor {
@@ -95,9 +96,7 @@ void draw_timeline(const Document& doc, UiState& ui, WorkflowUi& wf, const Timel
     if (ImGui::Button("Cancel##sequence")) act.cancel_export();
   } else {
     ImGui::BeginDisabled(doc.track.empty() || !facts.bound);
-    if (ImGui::Button("Export sequence...")) act.export_sequence();
-    wf.export_button[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
-    wf.export_button[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
+    if (labelled_button(ui, "Export sequence...")) act.export_sequence();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(doc.track.empty() ? "Set a key first." : "One OBJ per frame from start to end; #### is the frame.");
     ImGui::EndDisabled();

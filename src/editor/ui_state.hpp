@@ -76,6 +76,11 @@ struct UiState {
   // where the popups' buttons were last drawn, by label: their centres
   // (window pixels), for the tests that click them
   std::map<std::string, std::array<float, 2>> item_centres;
+  // item_centres[label], or (0, 0) before it was drawn
+  std::array<float, 2> centre(const std::string& label) const {
+    const auto it = item_centres.find(label);
+    return it == item_centres.end() ? std::array<float, 2>{0, 0} : it->second;
+  }
 };
 
 // The document (session file, unsaved changes, recovery offers), the timeline
@@ -99,9 +104,6 @@ struct WorkflowUi {
   double play_position = 1.0;  // fractional frame while playing
   double play_clock = 0.0;     // glfwGetTime() of the last playback step
   float fps = 24.0f;
-  float export_button[2] = {0, 0};     // centre of "Export sequence..." (window pixels; tests)
-  float auto_cage_button[2] = {0, 0};  // centre of "Make cage" (window pixels; tests)
-  float discard_button[2] = {0, 0};    // centre of "Discard and open" (window pixels; tests)
   // soft selection (UiState::soft_radius > 0 is on) and the mirror report
   float soft_radius_off = 0.0f;  // the radius O turns back on; 0: a fraction of the control's size
   std::uint64_t mirror_reported = 0;  // (control version, axis) whose pairing was reported

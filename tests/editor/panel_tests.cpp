@@ -17,6 +17,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/cage.hpp"
@@ -79,6 +80,17 @@ class Headless {
     return frame(draw);
   }
 };
+
+// draw() inside a fixed window where the side panel sits, 330 x 780 pixels.
+std::function<void()> in_side_window(std::function<void()> draw) {
+  return [draw = std::move(draw)] {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(330, 780));
+    ImGui::Begin("##side");
+    draw();
+    ImGui::End();
+  };
+}
 
 // Counts each action's calls, the paths given, and whether a modal was open
 // when it ran.
@@ -282,13 +294,7 @@ TEST(Panels, ApplyRotateScaleAsksOnceForTheFieldsTransform) {
   act.move_centre = [&](const glm::dvec3&) { ++moves; };
   act.move_done = [&] { ++moves; };
   act.rotate_scale = [&](const cd::editor::GizmoTransform& T) { asked.push_back(T); };
-  const auto draw = [&] {
-    ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(330, 780));
-    ImGui::Begin("##side");
-    cd::editor::draw_selection_section(c, ui, mode, {}, act);
-    ImGui::End();
-  };
+  const auto draw = in_side_window([&] { cd::editor::draw_selection_section(c, ui, mode, {}, act); });
   im.frame(draw);
   EXPECT_EQ(ui.item_centres.count("Apply rotate + scale"), 0u);  // nothing selected: no fields
   c.selected[3] = 1;
@@ -312,17 +318,10 @@ TEST(Panels, MakeCageWaitsForAMeshAndForTheCageBeingMade) {
   std::map<std::string, int> calls;
   const cd::editor::CageActions act{[&] { ++calls["box"]; }, [&] { ++calls["browse"]; }, [&] { ++calls["make"]; },
                                     [&] { ++calls["cancel"]; }};
-  const auto draw = [&] {
-    ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(330, 780));
-    ImGui::Begin("##side");
-    cd::editor::draw_cage_buttons(doc, ui, wf, making, act);
-    ImGui::End();
-  };
+  const auto draw = in_side_window([&] { cd::editor::draw_cage_buttons(doc, ui, wf, making, act); });
   im.frame(draw);
   ASSERT_EQ(ui.item_centres.count("Make cage"), 1u);
-  EXPECT_FLOAT_EQ(wf.auto_cage_button[0], ui.item_centres["Make cage"][0]);  // where the Xvfb tests click
-  EXPECT_FLOAT_EQ(wf.auto_cage_button[1], ui.item_centres["Make cage"][1]);
+  EXPECT_EQ(ui.centre("Make cage"), ui.item_centres["Make cage"]);  // the state file's "auto_cage.button"
   im.click(ui.item_centres["Make cage"], draw);
   EXPECT_EQ(calls["make"], 0);  // no mesh: disabled
   auto mesh = std::make_shared<cd::Mesh>();
