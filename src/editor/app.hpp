@@ -415,7 +415,7 @@ class App {
            doc_.mode != Mode::VectorField;
   }
   void levels_frame();           // binds the coarse cage, moves the fine cage after coarse edits
-  void levels_draw_panel();      // the level selector
+  void draw_levels();            // the levels section (levels_panel.hpp) wired to the app
   bool levels_shortcut(const KeyEvent& k);  // Page Up / Page Down: coarser / finer level
   void levels_upload();          // the inactive level, faded
   void levels_state(nlohmann::json& j) const;
@@ -426,7 +426,6 @@ class App {
   void shift_fine_history(const MatrixX3d& delta);  // the fine cage's recorded poses follow the coarse one
   // rest-shape editing of the fine cage (rest_mode.cpp)
   void rest_mode_frame();        // drawn-point changes go into the rest shape; rebind and check on the worker
-  void rest_draw_panel();        // the toggle, the live findings, "Apply pose as rest"
   bool rest_undo(Edit& e, bool redo);  // true when e was a rest edit (restored)
   void apply_pose_as_rest_action();
   void set_fine_rest(const MatrixX3d& points, std::shared_ptr<const Binding> binding);
@@ -450,7 +449,6 @@ class App {
   // false when neither fits.
   bool deform_mesh(MatrixX3d& P) const;
   void locals_frame();       // binds the stack on a worker, moves local cages after coarse edits
-  void locals_draw_panel();  // the cage selector, falloff, add and remove
   void locals_upload();      // the local cages not edited, in their colour
   void locals_state(nlohmann::json& j) const;
   void locals_to_session(Session& s) const;

@@ -12,6 +12,9 @@ namespace cd::editor {
 // their count in the status bar.
 inline const glm::vec4 kMarkerColor{1.0f, 0.45f, 0.0f, 1.0f};
 
+// The colour of the local cages' lines and of their rows in the side panel.
+inline const glm::vec4 kLocalCageColor{1.0f, 0.25f, 0.85f, 1.0f};
+
 inline glm::vec3 diverging_color(float w, float wmin, float wmax) {
   const glm::vec3 cold(0.230f, 0.299f, 0.754f), mid(0.865f, 0.865f, 0.865f), warm(0.706f, 0.016f, 0.150f);
   const glm::vec3 cold_half(0.552f, 0.690f, 0.996f), warm_half(0.958f, 0.604f, 0.482f);

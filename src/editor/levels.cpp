@@ -1,7 +1,6 @@
 // The cage hierarchy in the editor (levels.hpp): the coarse cage's binding
 // of the fine cage's rest points, the fine cage following coarse edits by
-// displacement, the level selector, the faded inactive level, sessions.
-#include <imgui.h>
+// displacement, the levels section's wiring, the faded inactive level, sessions.
 #include <omp.h>
 
 #include <filesystem>
@@ -10,6 +9,7 @@
 #include "core/cage.hpp"
 #include "core/errors.hpp"
 #include "editor/app.hpp"
+#include "editor/levels_panel.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
@@ -163,42 +163,38 @@ bool App::levels_shortcut(const KeyEvent& k) {
   return true;
 }
 
-void App::levels_draw_panel() {
-  if (doc_.mode == Mode::Ffd || doc_.mode == Mode::VectorField || !doc_.cage.valid()) return;
-  ImGui::TextDisabled("LEVELS");
-  if (!doc_.parent.valid()) {
-    if (ImGui::Button("Add coarse cage...")) open_browser(FilePurpose::OpenParentCage);
-    if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("A coarser cage that moves this cage's vertices; edit either level, in any order.");
-    locals_draw_panel();
-    ImGui::Spacing();
-    rest_draw_panel();
-    return;
-  }
-  const bool was = parent_editing();
-  if (ImGui::RadioButton("Coarse", parent_editing())) {
+void App::draw_levels() {
+  LevelsFacts f;
+  f.parent_editing = parent_editing();
+  f.local_active = local_editing() ? lc_.active : -1;
+  f.parent_binding = lv_.binder.running();
+  f.locals_binding = lc_.binder.running();
+  f.rest_mode = lv_.rest_mode;
+  f.rest_checking = lv_.checker.running();
+  if (lv_.rest_mode && !f.rest_checking) f.rest_findings = lv_.findings.summary();
+  const auto to_level = [this](bool coarse) {
+    const bool was = parent_editing();
     set_local_active(-1);
-    lv_.parent_active = true;
-  }
-  ImGui::SameLine();
-  ImGui::TextDisabled("PgUp");
-  ImGui::SameLine();
-  if (ImGui::RadioButton("Fine", !parent_editing() && !local_editing())) {
-    set_local_active(-1);
-    lv_.parent_active = false;
-  }
-  ImGui::SameLine();
-  ImGui::TextDisabled("PgDn");
-  if (was != parent_editing()) {
-    lv_.ghost_dirty = true;
-    changed_ = true;
-  }
-  ImGui::TextDisabled("coarse: %s (%d points)%s", fs::path(doc_.parent.source).filename().string().c_str(), doc_.parent.size(),
-                      lv_.binder.running() ? ", binding..." : "");
-  if (ImGui::Button("Remove coarse cage")) remove_parent_cage();
-  locals_draw_panel();
-  ImGui::Spacing();
-  rest_draw_panel();
+    lv_.parent_active = coarse;
+    if (was != parent_editing()) {
+      lv_.ghost_dirty = true;
+      changed_ = true;
+    }
+  };
+  LevelsActions a;
+  a.add_coarse = [this] { open_browser(FilePurpose::OpenParentCage); };
+  a.remove_coarse = [this] { remove_parent_cage(); };
+  a.edit_coarse = [to_level] { to_level(true); };
+  a.edit_fine = [to_level] { to_level(false); };
+  a.edit_local = [this](int i) { set_local_active(i); };
+  a.remove_local = [this](int i) { remove_local_cage(i); };
+  a.set_falloff = [this](int i, double falloff) {
+    if (doc_.set_local_falloff(i, falloff)) changed_ = true;
+  };
+  a.add_local = [this] { open_browser(FilePurpose::OpenLocalCage); };
+  a.toggle_rest = [this] { levels_shortcut({GLFW_KEY_R, GLFW_MOD_CONTROL}); };
+  a.apply_pose_as_rest = [this] { act("Apply pose as rest", [&] { apply_pose_as_rest_action(); }); };
+  draw_levels_section(doc_, ui_, f, a);
 }
 
 void App::levels_upload() {

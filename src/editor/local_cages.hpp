@@ -29,8 +29,6 @@ struct LocalsUi {
   MatrixX3d parent_seen;  // the coarse pose the local cages last followed
   bool lines_dirty = true;
   std::vector<float> lines_seen;  // the lines last uploaded
-  float row_centres[8][2] = {};
-  float add_button[2] = {0, 0};  // centre of "Add local cage..." (window pixels; tests)
 };
 
 }  // namespace cd::editor

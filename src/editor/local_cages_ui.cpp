@@ -1,61 +1,11 @@
-// Local cages in the editor's panel and viewport (local_cages.hpp): the
-// selector of the cage the gizmo edits, a local cage's falloff, add and
-// remove; the local cages not edited drawn in their colour; the test hook.
-#include <imgui.h>
-
-#include <filesystem>
+// Local cages in the editor's viewport (local_cages.hpp): the local cages
+// not edited drawn in their colour, and the test hook. Their rows in the side
+// panel are levels_panel.hpp's.
 
 #include "editor/app.hpp"
+#include "editor/levels_panel.hpp"
 
 namespace cd::editor {
-namespace fs = std::filesystem;
-
-namespace {
-void item_centre(float out[2]) {
-  out[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
-  out[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
-}
-}  // namespace
-
-void App::locals_draw_panel() {
-  const int n = static_cast<int>(doc_.locals.size());
-  if (n > 0) {
-    ImGui::TextDisabled("cages at the fine level%s", lc_.binder.running() ? " (binding...)" : "");
-    if (ImGui::Selectable(("fine: " + fs::path(doc_.cage.source).filename().string()).c_str(),
-                          !local_editing() && !parent_editing())) {
-      set_local_active(-1);
-      lv_.parent_active = false;
-    }
-    item_centre(lc_.row_centres[0]);
-    for (int i = 0; i < n; ++i) {
-      ImGui::PushID(i);
-      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(kLocalCageColor.r, kLocalCageColor.g, kLocalCageColor.b, 1.0f));
-      if (ImGui::Selectable(("local: " + fs::path(doc_.locals[i].meta.path).filename().string()).c_str(),
-                            lc_.active == i))
-        set_local_active(i);
-      ImGui::PopStyleColor();
-      if (i + 1 < 8) item_centre(lc_.row_centres[i + 1]);
-      ImGui::PopID();
-    }
-    if (local_editing()) {
-      const LocalCage& c = doc_.locals[lc_.active];
-      float f = static_cast<float>(c.meta.falloff);
-      ImGui::SetNextItemWidth(120.0f * ui_.ui_scale);
-      ImGui::SliderFloat("falloff", &f, 0.0f, 1.0f, "%.2f");
-      // rebound once the slider is let go, not at every step of it
-      if (ImGui::IsItemDeactivatedAfterEdit() && doc_.set_local_falloff(lc_.active, f)) changed_ = true;
-      if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("The blend width as a fraction of the cage's size: 0 moves the whole mesh as this cage "
-                          "says, larger fades it out more gently towards the cage's surface.");
-      ImGui::SameLine();
-      if (ImGui::Button("Remove")) remove_local_cage(lc_.active);
-    }
-  }
-  if (ImGui::Button("Add local cage...")) open_browser(FilePurpose::OpenLocalCage);
-  item_centre(lc_.add_button);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("A closed cage around part of the mesh, beside this cage: it moves what is inside it.");
-}
 
 void App::locals_upload() {
   if (!renderer_) return;
@@ -90,9 +40,9 @@ void App::locals_state(nlohmann::json& j) const {
   l["cages"] = cages;
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i <= std::min<int>(static_cast<int>(doc_.locals.size()), 7); ++i)
-    rows.push_back({lc_.row_centres[i][0], lc_.row_centres[i][1]});
+    rows.push_back(ui_.centre(level_row_name(i)));
   l["rows"] = rows;
-  l["add_button"] = {lc_.add_button[0], lc_.add_button[1]};
+  l["add_button"] = ui_.centre("Add local cage...");
   j["locals"] = l;
 }
 

@@ -9,13 +9,10 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "editor/colormap.hpp"  // kMarkerColor
+#include "editor/colormap.hpp"  // kMarkerColor, kLocalCageColor
 #include "editor/gl.hpp"
 
 namespace cd::editor {
-
-// The colour of the local cages' lines (RGBA); kMarkerColor is in colormap.hpp.
-inline const glm::vec4 kLocalCageColor{1.0f, 0.25f, 0.85f, 1.0f};
 
 struct DrawSettings {
   bool show_mesh = true;

@@ -5,9 +5,8 @@
 // check_rest reports mesh vertices outside and self-intersection live. A
 // drag is one undoable rest edit; undo restores the previous rest shape and
 // its binding without a rebind. "Apply pose as rest" makes the cage's own
-// pose its rest shape.
-#include <imgui.h>
-
+// pose its rest shape. The toggle and the findings are drawn by
+// levels_panel.hpp.
 #include "core/errors.hpp"
 #include "editor/app.hpp"
 
@@ -130,33 +129,6 @@ void App::apply_pose_as_rest_action() {
   push_rest_edit(history_, lv_, before, rest, "apply pose as rest", std::move(extra));
   lv_.rest_seen = c.posed;
   notify("The pose is the cage's rest shape now; the mesh is rebound to it.");
-}
-
-void App::rest_draw_panel() {
-  if (parent_editing() || !doc_.cage.valid()) return;
-  bool on = lv_.rest_mode;
-  if (ImGui::Checkbox("Edit rest shape", &on)) levels_shortcut({GLFW_KEY_R, GLFW_MOD_CONTROL});
-  ImGui::SameLine();
-  ImGui::TextDisabled("Ctrl+R");
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Moves change the cage's rest shape (fit it to the mesh before posing);\n"
-                      "the binding is recomputed as you edit.");
-  if (lv_.rest_mode) {
-    if (lv_.checker.running()) {
-      ImGui::TextDisabled("checking the rest cage...");
-    } else {
-      const std::string text = lv_.findings.summary();
-      if (text.empty()) ImGui::TextDisabled("The rest cage encloses the mesh and does not cross itself.");
-      else {
-        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
-        ImGui::TextWrapped("%s", text.c_str());
-        ImGui::PopStyleColor();
-      }
-    }
-  }
-  if (ImGui::Button("Apply pose as rest")) act("Apply pose as rest", [&] { apply_pose_as_rest_action(); });
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The cage's pose becomes its rest shape; the mesh is rebound to it.");
-  ImGui::Spacing();
 }
 
 }  // namespace cd::editor

@@ -102,7 +102,7 @@ void App::draw_side_panel() {
                         },
                         [this](Mode m) { set_mode(m); }};
   draw_method_selector(doc_, ui_, actions);
-  levels_draw_panel();
+  draw_levels();
   // ---- parameters of the mode
   if (doc_.mode == Mode::VectorField) vf_draw_panel();
   else draw_method_panel(doc_, ui_, actions);

@@ -1,11 +1,13 @@
-// The popups (src/editor/popups.hpp), the cage buttons (panels.hpp) and the
-// selection section (selection_panel.hpp) as free functions over the UI state, drawn by a Dear
+// The popups (src/editor/popups.hpp), the cage buttons (panels.hpp), the
+// selection section (selection_panel.hpp) and the levels section
+// (levels_panel.hpp) as free functions over the UI state, drawn by a Dear
 // ImGui context with no window, no GL and no App: the mouse and keys are fed
 // to ImGui's input the way the GLFW backend would. Checks what each popup
 // opens on, that a choice runs its action exactly once and after the popup
-// closed, that Escape dismisses without running any, and that the rotate and
+// closed, that Escape dismisses without running any, that the rotate and
 // scale fields apply R S with R = Rz Ry Rx, checked against rotations worked
-// out by hand, and show what they apply.
+// out by hand, and show what they apply, and that each level row and button
+// asks for its own level.
 #include <imgui.h>
 #include <imgui_internal.h>  // GetTopMostPopupModal
 
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "core/cage.hpp"
+#include "editor/levels_panel.hpp"
 #include "editor/panels.hpp"
 #include "editor/popups.hpp"
 #include "editor/selection_panel.hpp"
@@ -346,3 +349,96 @@ TEST(Panels, MakeCageWaitsForAMeshAndForTheCageBeingMade) {
 }
 
 }  // namespace
+
+// The levels section: each row and button asks for its own action once, the
+// falloff slider and Remove appear only for the edited local cage, the rest
+// toggle goes while the coarse cage is edited, and nothing is drawn in FFD.
+TEST(Panels, LevelsSectionAsksForTheLevelItShows) {
+  Headless im;
+  UiState ui;
+  cd::editor::Document doc;
+  const auto box = [](double h) {
+    return std::make_shared<cd::Control>(cd::make_box_cage(Eigen::Vector3d(-h, -h, -h), Eigen::Vector3d(h, h, h), 1));
+  };
+  doc.set_control(cd::editor::Which::Cage, box(1), {}, "fine.obj");
+  Recorder rec;
+  std::vector<int> asked;  // edit_local(i): i; remove_local(i): 100 + i
+  cd::editor::LevelsActions act;
+  act.add_coarse = rec.count("add_coarse");
+  act.remove_coarse = rec.count("remove_coarse");
+  act.edit_coarse = rec.count("edit_coarse");
+  act.edit_fine = rec.count("edit_fine");
+  act.edit_local = [&](int i) { asked.push_back(i); };
+  act.remove_local = [&](int i) { asked.push_back(100 + i); };
+  act.set_falloff = [&](int, double) { ++rec.calls["falloff"]; };
+  act.add_local = rec.count("add_local");
+  act.toggle_rest = rec.count("toggle_rest");
+  act.apply_pose_as_rest = rec.count("apply_rest");
+  cd::editor::LevelsFacts facts;
+  const auto draw = in_side_window([&] { cd::editor::draw_levels_section(doc, ui, facts, act); });
+  const auto click = [&](const std::string& name) {
+    ui.item_centres.clear();
+    im.frame(draw);
+    if (ui.item_centres.count(name) == 0) return false;
+    im.click(ui.item_centres[name], draw);
+    return true;
+  };
+  const auto shown = [&](const std::string& name) {
+    ui.item_centres.clear();
+    im.frame(draw);
+    return ui.item_centres.count(name) == 1;
+  };
+  using cd::editor::level_row_name;
+
+  // one level, no local cage
+  EXPECT_FALSE(shown(level_row_name(0)));
+  EXPECT_FALSE(shown("Coarse"));
+  const std::pair<const char*, const char*> buttons[] = {{"Add local cage...", "add_local"},
+                                                         {"Add coarse cage...", "add_coarse"},
+                                                         {"Edit rest shape", "toggle_rest"},
+                                                         {"Apply pose as rest", "apply_rest"}};
+  for (const auto& [button, action] : buttons) {
+    ASSERT_TRUE(click(button)) << button;
+    EXPECT_EQ(rec.calls[action], 1) << button;
+  }
+  EXPECT_EQ(rec.total(), 4);
+
+  // two local cages: a row for the fine cage and one for each
+  cd::SessionCage meta;
+  meta.path = "hand.obj";
+  doc.add_local(box(0.3), meta);
+  doc.add_local(box(0.2), meta);
+  for (int r = 0; r < 3; ++r) EXPECT_TRUE(shown(level_row_name(r))) << r;
+  EXPECT_FALSE(shown(level_row_name(3)));
+  EXPECT_FALSE(shown("Remove##local"));  // no local cage edited
+  ASSERT_TRUE(click(level_row_name(2)));
+  ASSERT_TRUE(click(level_row_name(0)));
+  EXPECT_EQ(asked, std::vector<int>{1});
+  EXPECT_EQ(rec.calls["edit_fine"], 1);
+  facts.local_active = 1;
+  ASSERT_TRUE(click("Remove##local"));
+  EXPECT_EQ(asked, (std::vector<int>{1, 101}));
+  facts.local_active = -1;
+
+  // two levels: Coarse and Fine, Remove coarse cage; no rest toggle while the coarse cage is edited
+  doc.set_control(cd::editor::Which::Parent, box(2), {}, "coarse.obj");
+  EXPECT_FALSE(shown("Add coarse cage..."));
+  ASSERT_TRUE(click("Coarse"));
+  EXPECT_EQ(rec.calls["edit_coarse"], 1);
+  facts.parent_editing = true;
+  EXPECT_FALSE(shown("Edit rest shape"));
+  EXPECT_FALSE(shown("Apply pose as rest"));
+  ASSERT_TRUE(click("Fine"));
+  ASSERT_TRUE(click("Remove coarse cage"));
+  EXPECT_EQ(rec.calls["edit_fine"], 2);
+  EXPECT_EQ(rec.calls["remove_coarse"], 1);
+  EXPECT_EQ(rec.calls["falloff"], 0);
+  EXPECT_FALSE(rec.ran_inside_a_modal);
+
+  for (const cd::editor::Mode m : {cd::editor::Mode::Ffd, cd::editor::Mode::VectorField}) {
+    doc.mode = m;
+    ui.item_centres.clear();
+    im.frame(draw);
+    EXPECT_TRUE(ui.item_centres.empty());  // no levels in FFD or the vector field
+  }
+}
