@@ -353,7 +353,7 @@ class App {
   // True when loaded would replace a mesh with unsaved changes: it waits for
   // the user's answer (Save / Discard / Cancel) and is installed after it.
   bool ask_before_replacing(const LoadedScene& loaded);
-  void draw_replace_prompt();
+  void show_replace_question();  // the question while one waits, and its answer carried out
   std::optional<LoadedScene> pending_install_;
   bool replace_confirmed_ = false;
   // automatic cage (autocage_action.cpp)
@@ -366,7 +366,7 @@ class App {
   void open_session(const std::string& path, bool from_recovery);
   void apply_session(const Session& s);
   void poll_session();
-  void draw_recovery_prompt();
+  void offer_recovery();  // the autosaved copies, one at a time, and the answer carried out
   void update_title();
   // timeline (timeline.cpp)
   void draw_timeline();

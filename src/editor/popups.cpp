@@ -82,6 +82,12 @@ void draw_dropped(UiState& ui, const PopupActions& act) {
   if (chosen && *chosen) (*chosen)(path);
 }
 
+// "2026-12-12T07:30:05Z" -> "2026-12-12 07:30 UTC"
+std::string readable_time(const std::string& iso) {
+  if (iso.size() < 16) return iso.empty() ? "an earlier run" : iso;
+  return iso.substr(0, 10) + " " + iso.substr(11, 5) + " UTC";
+}
+
 }  // namespace
 
 void draw_popups(UiState& ui, bool browser_visible, const PopupActions& act) {
@@ -89,6 +95,56 @@ void draw_popups(UiState& ui, bool browser_visible, const PopupActions& act) {
   draw_no_cage(ui, browser_visible, act);
   draw_dropped(ui, act);
   draw_shortcuts(ui);
+}
+
+ReplaceChoice draw_replace_prompt(UiState& ui, bool browser_visible, const ReplaceQuestion& q) {
+  const char* title = "Unsaved changes";
+  if (!ImGui::IsPopupOpen(title) && !ui.error_pending && !browser_visible) ImGui::OpenPopup(title);
+  centre_next_window();
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return ReplaceChoice::None;
+  if (q.mesh) {
+    ImGui::Text("The changes to %s are not saved.", q.document.c_str());
+    ImGui::Text("Open %s anyway?", q.next.c_str());
+  } else {
+    ImGui::Text("The %s in use is posed.", q.lattice ? "lattice" : "cage");
+    ImGui::Text("Open %s in its place? Its pose and its edits go.", q.next.c_str());
+  }
+  ImGui::Spacing();
+  ReplaceChoice choice = ReplaceChoice::None;
+  if (q.can_save) {
+    if (labelled_button(ui, "Save and open", 130)) choice = ReplaceChoice::SaveAndOpen;
+    ImGui::SameLine();
+  }
+  if (labelled_button(ui, "Discard and open", 130)) choice = ReplaceChoice::DiscardAndOpen;
+  ImGui::SameLine();
+  if (labelled_button(ui, "Cancel##replace", 90) || key_pressed(ImGuiKey_Escape)) choice = ReplaceChoice::Cancel;
+  if (!q.can_save) ImGui::TextDisabled("Cancel, then Ctrl+S, to save them first.");
+  if (choice != ReplaceChoice::None) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+  return choice;
+}
+
+RecoveryChoice draw_recovery_prompt(UiState& ui, bool browser_visible, const RecoveryInfo& r) {
+  if (ui.error_pending || browser_visible) return RecoveryChoice::None;
+  const char* title = "Restore unsaved work?";
+  if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  centre_next_window();
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return RecoveryChoice::None;
+  ImGui::Text("Restore unsaved work from %s?", readable_time(r.saved_at).c_str());
+  if (r.source.empty()) ImGui::TextDisabled("An untitled document, autosaved before the editor closed.");
+  else ImGui::TextDisabled("Changes to %s, autosaved before the editor closed.", r.source.c_str());
+  ImGui::Spacing();
+  RecoveryChoice choice = RecoveryChoice::None;
+  if (labelled_button(ui, "Restore", 120) || key_pressed(ImGuiKey_Enter) || key_pressed(ImGuiKey_KeyPadEnter))
+    choice = RecoveryChoice::Restore;
+  ImGui::SameLine();
+  if (labelled_button(ui, "Discard", 120)) choice = RecoveryChoice::Discard;
+  ImGui::SameLine();
+  if (labelled_button(ui, "Later", 80) || key_pressed(ImGuiKey_Escape)) choice = RecoveryChoice::Later;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep the copy; it is offered again at the next start.");
+  if (choice != RecoveryChoice::None) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+  return choice;
 }
 
 }  // namespace cd::editor

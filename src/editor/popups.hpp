@@ -1,10 +1,12 @@
 #pragma once
-// The modal popups as a free function over the UI state, with the actions
+// The modal popups as free functions over the UI state, with the actions
 // they may ask for: the error message, "No cage" (what to deform
-// with), and the dropped file (mesh, cage or pose).
+// with), the dropped file (mesh, cage or pose), the question before unsaved
+// work is replaced and the offer to restore autosaved work.
 #include <functional>
 #include <string>
 
+#include "core/session.hpp"  // RecoveryInfo
 
 namespace cd::editor {
 
@@ -27,5 +29,30 @@ struct PopupActions {
 // modal takes the keyboard from the viewport while it is open. Their buttons'
 // centres go to ui.item_centres. Then the shortcuts window.
 void draw_popups(UiState& ui, bool browser_visible, const PopupActions& act);
+
+// What is about to replace unsaved work, and what the question may offer.
+struct ReplaceQuestion {
+  std::string document;   // the session's file name, or "this untitled document"
+  std::string next;       // the file name of what would be opened
+  bool mesh = true;       // a mesh replaces the document; false: a cage or lattice replaces a posed one
+  bool lattice = false;   // (not mesh) the control in use is a lattice
+  bool can_save = false;  // the session has a file, so "Save and open" is offered
+};
+enum class ReplaceChoice { None, SaveAndOpen, DiscardAndOpen, Cancel };
+
+// The "Unsaved changes" modal for q, opened once neither the error nor the
+// file browser (browser_visible) is on screen. Returns the button chosen
+// (Escape: Cancel), the popup already closed; None while no choice is made.
+// The buttons' centres go to ui.item_centres ("Save and open", "Discard and
+// open", "Cancel##replace").
+ReplaceChoice draw_replace_prompt(UiState& ui, bool browser_visible, const ReplaceQuestion& q);
+
+enum class RecoveryChoice { None, Restore, Discard, Later };
+
+// The "Restore unsaved work?" modal for r, while neither the error nor the
+// file browser is on screen. Returns the choice (Enter: Restore, Escape:
+// Later), the popup already closed; None while no choice is made. Buttons
+// "Restore", "Discard", "Later" (ui.item_centres).
+RecoveryChoice draw_recovery_prompt(UiState& ui, bool browser_visible, const RecoveryInfo& r);
 
 }  // namespace cd::editor

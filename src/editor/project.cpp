@@ -18,7 +18,7 @@
 #include "core/lattice.hpp"
 #include "editor/app.hpp"
 #include "editor/autosave_interval.hpp"
-#include "editor/panels.hpp"
+#include "editor/popups.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
@@ -50,12 +50,6 @@ void write_control(const std::string& path, const Control& c) {
 }
 
 json vec3(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
-
-// "2026-12-12T07:30:05Z" -> "2026-12-12 07:30 UTC"
-std::string readable_time(const std::string& iso) {
-  if (iso.size() < 16) return iso.empty() ? "an earlier run" : iso;
-  return iso.substr(0, 10) + " " + iso.substr(11, 5) + " UTC";
-}
 
 }  // namespace
 
@@ -131,8 +125,8 @@ void App::workflow_frame() {
 void App::workflow_draw() {
   draw_timeline();
   draw_falloff();
-  draw_recovery_prompt();
-  draw_replace_prompt();
+  offer_recovery();
+  show_replace_question();
 }
 
 bool App::workflow_shortcut(const KeyEvent& k) {
@@ -296,57 +290,35 @@ bool App::ask_before_replacing(const LoadedScene& loaded) {
   return true;
 }
 
-void App::draw_replace_prompt() {
+void App::show_replace_question() {
   if (!pending_install_) return;
-  const char* title = "Unsaved changes";
-  if (!ImGui::IsPopupOpen(title) && !ui_.error_pending && !browser_.visible()) ImGui::OpenPopup(title);
-  const ImGuiViewport* mv = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(mv->Size.x * 0.5f, mv->Size.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  const std::string doc = wf_.session_path.empty() ? "this untitled document" : fs::path(wf_.session_path).filename().string();
-  const bool mesh = pending_install_->mesh != nullptr;
-  const std::string next = fs::path(mesh ? pending_install_->mesh->path : pending_install_->control_source).filename().string();
-  if (mesh) {
-    ImGui::Text("The changes to %s are not saved.", doc.c_str());
-    ImGui::Text("Open %s anyway?", next.c_str());
-  } else {
-    ImGui::Text("The %s in use is posed.", pending_install_->control_is_lattice ? "lattice" : "cage");
-    ImGui::Text("Open %s in its place? Its pose and its edits go.", next.c_str());
-  }
-  ImGui::Spacing();
-  const float w = 130 * ui_.ui_scale;
-  bool proceed = false, cancel = false;
-  if (!wf_.session_path.empty()) {
-    if (ImGui::Button("Save and open", ImVec2(w, 0))) {
-      act("Save session", [&] { save_session_action(wf_.session_path); });
-      proceed = !wf_.dirty;
-    }
-    ImGui::SameLine();
-  }
-  if (ImGui::Button("Discard and open", ImVec2(w, 0))) {
-    if (autosaver_ && mesh) autosaver_->mark_saved();  // the user gave these changes up
-    proceed = true;
-  }
+  ReplaceQuestion q;
+  q.document = wf_.session_path.empty() ? "this untitled document" : fs::path(wf_.session_path).filename().string();
+  q.mesh = pending_install_->mesh != nullptr;
+  q.next = fs::path(q.mesh ? pending_install_->mesh->path : pending_install_->control_source).filename().string();
+  q.lattice = pending_install_->control_is_lattice;
+  q.can_save = !wf_.session_path.empty();
   const std::array<float, 2> was = ui_.centre("Discard and open");
-  note_item_centre(ui_, "Discard and open");
+  const ReplaceChoice choice = draw_replace_prompt(ui_, browser_.visible(), q);
   if (ui_.centre("Discard and open") != was) changed_ = true;  // one more frame, so the test hook sees it
-  ImGui::SameLine();
-  if (ImGui::Button("Cancel", ImVec2(90 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) cancel = true;
-  if (wf_.session_path.empty()) ImGui::TextDisabled("Cancel, then Ctrl+S, to save them first.");
-  if (proceed || cancel) changed_ = true;
-  if (proceed) {
-    LoadedScene loaded = std::move(*pending_install_);
-    pending_install_.reset();
-    replace_confirmed_ = true;
-    act("Load", [&] { install_loaded(loaded); });
-    replace_confirmed_ = false;
-    ImGui::CloseCurrentPopup();
-  } else if (cancel) {
+  if (choice == ReplaceChoice::None) return;
+  changed_ = true;
+  if (choice == ReplaceChoice::Cancel) {
     pending_install_.reset();
     pending_session_.reset();
-    ImGui::CloseCurrentPopup();
+    return;
   }
-  ImGui::EndPopup();
+  if (choice == ReplaceChoice::SaveAndOpen) {
+    act("Save session", [&] { save_session_action(wf_.session_path); });
+    if (wf_.dirty) return;  // not saved: the error says why, then the question is asked again
+  } else if (autosaver_ && q.mesh) {
+    autosaver_->mark_saved();  // the user gave these changes up
+  }
+  LoadedScene loaded = std::move(*pending_install_);
+  pending_install_.reset();
+  replace_confirmed_ = true;
+  act("Load", [&] { install_loaded(loaded); });
+  replace_confirmed_ = false;
 }
 
 void App::update_title() {
@@ -448,40 +420,21 @@ void App::save_session_or_ask() {
   else act("Save session", [&] { save_session_action(wf_.session_path); });
 }
 
-void App::draw_recovery_prompt() {
-  if (wf_.recoveries.empty() || ui_.error_pending || browser_.visible()) return;
-  const char* title = "Restore unsaved work?";
-  if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
-  const ImGuiViewport* mv = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(mv->Size.x * 0.5f, mv->Size.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    const RecoveryInfo r = wf_.recoveries.front();
-    ImGui::Text("Restore unsaved work from %s?", readable_time(r.saved_at).c_str());
-    if (r.source.empty()) ImGui::TextDisabled("An untitled document, autosaved before the editor closed.");
-    else ImGui::TextDisabled("Changes to %s, autosaved before the editor closed.", r.source.c_str());
-    ImGui::Spacing();
-    const bool restore = ImGui::Button("Restore", ImVec2(120 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER);
-    ImGui::SameLine();
-    const bool discard = ImGui::Button("Discard", ImVec2(120 * ui_.ui_scale, 0));
-    ImGui::SameLine();
-    const bool later = ImGui::Button("Later", ImVec2(80 * ui_.ui_scale, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep the copy; it is offered again at the next start.");
-    if (restore || discard || later) {
-      wf_.recoveries.erase(wf_.recoveries.begin());
-      if (restore) {
-        // the other copies stay on disk for the next start
-        wf_.recoveries.clear();
-        act("Restore", [&] { open_session(r.path, true); });
-      } else if (discard) {
-        discard_recovery(r.path);
-        discard_recovery(recovery_control_path(r.path, false));
-        discard_recovery(recovery_control_path(r.path, true));
-      }
-      changed_ = true;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::EndPopup();
+void App::offer_recovery() {
+  if (wf_.recoveries.empty()) return;
+  const RecoveryInfo r = wf_.recoveries.front();
+  const RecoveryChoice choice = draw_recovery_prompt(ui_, browser_.visible(), r);
+  if (choice == RecoveryChoice::None) return;
+  wf_.recoveries.erase(wf_.recoveries.begin());
+  if (choice == RecoveryChoice::Restore) {
+    wf_.recoveries.clear();  // the other copies stay on disk for the next start
+    act("Restore", [&] { open_session(r.path, true); });
+  } else if (choice == RecoveryChoice::Discard) {
+    discard_recovery(r.path);
+    discard_recovery(recovery_control_path(r.path, false));
+    discard_recovery(recovery_control_path(r.path, true));
   }
+  changed_ = true;
 }
 
 }  // namespace cd::editor

@@ -6,8 +6,9 @@
 // opens on, that a choice runs its action exactly once and after the popup
 // closed, that Escape dismisses without running any, that the rotate and
 // scale fields apply R S with R = Rz Ry Rx, checked against rotations worked
-// out by hand, and show what they apply, and that each level row and button
-// asks for its own level.
+// out by hand, and show what they apply, that each level row and button
+// asks for its own level, and that the replace question and the recovery
+// offer answer once, with their keys.
 #include <imgui.h>
 #include <imgui_internal.h>  // GetTopMostPopupModal
 
@@ -441,4 +442,80 @@ TEST(Panels, LevelsSectionAsksForTheLevelItShows) {
     im.frame(draw);
     EXPECT_TRUE(ui.item_centres.empty());  // no levels in FFD or the vector field
   }
+}
+
+// The question before unsaved work is replaced: it waits for the error and
+// the file browser, offers "Save and open" only with a session file, and
+// each answer (Escape: Cancel) comes back once, with the popup closed.
+TEST(Popups, ReplaceQuestionAnswersOnceAndOffersSaveOnlyWithAFile) {
+  using cd::editor::ReplaceChoice;
+  Headless im;
+  UiState ui;
+  cd::editor::ReplaceQuestion q;
+  q.document = "this untitled document";
+  q.next = "bunny.obj";
+  std::vector<ReplaceChoice> answers;
+  bool browser = true, waiting = true;  // waiting: the caller has something to install, as App does
+  const auto draw = [&] {
+    if (!waiting) return;
+    const ReplaceChoice c = cd::editor::draw_replace_prompt(ui, browser, q);
+    if (c != ReplaceChoice::None) answers.push_back(c);
+    waiting = c == ReplaceChoice::None;
+  };
+  EXPECT_EQ(im.frame(draw), "");  // the file browser is on screen
+  browser = false;
+  ui.error_pending = true;
+  EXPECT_EQ(im.frame(draw), "");  // the error comes first
+  ui.error_pending = false;
+  im.frame(draw);
+  EXPECT_EQ(im.frame(draw), "Unsaved changes");
+  EXPECT_EQ(ui.item_centres.count("Save and open"), 0u);  // no file to save to
+  EXPECT_EQ(im.key(kEscape, draw), "");
+  EXPECT_EQ(answers, std::vector<ReplaceChoice>{ReplaceChoice::Cancel});
+
+  q.can_save = true;
+  waiting = true;
+  im.frame(draw);
+  EXPECT_EQ(im.frame(draw), "Unsaved changes");
+  ASSERT_EQ(ui.item_centres.count("Save and open"), 1u);
+  EXPECT_EQ(im.click(ui.item_centres["Save and open"], draw), "");
+  EXPECT_EQ(answers.back(), ReplaceChoice::SaveAndOpen);
+  waiting = true;
+  im.frame(draw);
+  EXPECT_EQ(im.click(ui.item_centres["Discard and open"], draw), "");
+  waiting = true;
+  im.frame(draw);
+  EXPECT_EQ(im.click(ui.item_centres["Cancel##replace"], draw), "");
+  EXPECT_EQ(answers, (std::vector<ReplaceChoice>{ReplaceChoice::Cancel, ReplaceChoice::SaveAndOpen,
+                                                  ReplaceChoice::DiscardAndOpen, ReplaceChoice::Cancel}));
+}
+
+// The offer to restore autosaved work: not over the error or the browser;
+// Enter restores, Escape keeps the copy for later, Discard discards.
+TEST(Popups, RecoveryOfferAnswersEnterRestoreEscapeLater) {
+  using cd::editor::RecoveryChoice;
+  Headless im;
+  UiState ui;
+  cd::RecoveryInfo r{"/tmp/x.recovery.json", "", "2026-12-12T07:30:05Z"};
+  std::vector<RecoveryChoice> answers;
+  bool browser = false;
+  const auto draw = [&] {
+    const RecoveryChoice c = cd::editor::draw_recovery_prompt(ui, browser, r);
+    if (c != RecoveryChoice::None) answers.push_back(c);
+  };
+  ui.error_pending = true;
+  EXPECT_EQ(im.frame(draw), "");
+  ui.error_pending = false;
+  browser = true;
+  EXPECT_EQ(im.frame(draw), "");
+  browser = false;
+  im.frame(draw);
+  EXPECT_EQ(im.frame(draw), "Restore unsaved work?");
+  EXPECT_TRUE(answers.empty());
+  EXPECT_EQ(im.key(kEnter, draw), "Restore unsaved work?");  // answered, then offered again (the caller keeps r)
+  EXPECT_EQ(im.key(kEscape, draw), "Restore unsaved work?");
+  ASSERT_EQ(ui.item_centres.count("Discard"), 1u);
+  im.click(ui.item_centres["Discard"], draw);
+  EXPECT_EQ(answers, (std::vector<RecoveryChoice>{RecoveryChoice::Restore, RecoveryChoice::Later,
+                                                   RecoveryChoice::Discard}));
 }
