@@ -88,7 +88,6 @@ struct VfUi {
   double last_step_ms = 0.0;
   bool level_set = false;            // "Volume (level set)": strokes move a level set instead
   int ls_voxels_per_diagonal = 128;  // its voxel size (the command line's default is 256)
-  float ls_toggle_center[2] = {0, 0};  // centre of the toggle (window pixels; tests)
 };
 
 // The level set of the vector-field mode and the surface extracted from it.
@@ -137,7 +136,7 @@ class App {
   MatrixX3d vf_replay(const std::vector<VfStroke>& strokes) const;  // the strokes applied to vf_base
   void vf_set_strokes(std::vector<VfStroke> strokes, const MatrixX3d* positions);
   bool vf_handle_input();  // true when it used the mouse
-  void vf_draw_panel();
+  void vf_draw_panel();  // the section (vf_panel.hpp) wired to the app
   void vf_draw_handles();
   void vf_update_overlay();
   bool pick_mesh(glm::dvec2 mouse, glm::dvec3& hit) const;
@@ -272,7 +271,6 @@ class App {
   void ls_poll();
   void ls_upload();
   bool ls_shown() const;
-  void ls_draw_panel();
   History history_;
   BindService bind_;  // the binding in use (what it was computed for) and the bind job
   // The vector-field strokes replayed on top of a cage or lattice deformation

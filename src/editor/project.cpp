@@ -252,7 +252,7 @@ void App::workflow_state(json& j) const {
              {"placed", vf_.placed},
              {"stroking", vf_.stroking}};
   j["level_set"] = {{"enabled", vf_.level_set},
-                    {"toggle", {vf_.ls_toggle_center[0], vf_.ls_toggle_center[1]}},
+                    {"toggle", ui_.centre("Volume (level set)")},
                     {"running", ls_task_.running()},
                     {"pending_steps", ls_pending_.steps.size()},
                     {"steps", ls_view_ ? ls_view_->steps : 0},

@@ -16,7 +16,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/geometry.hpp"
+#include "core/io/mesh_io.hpp"
 #include "editor/app.hpp"
+#include "editor/vf_panel.hpp"
 
 namespace cd::editor {
 
@@ -303,51 +305,50 @@ void App::vf_draw_handles() {
 }
 
 void App::vf_draw_panel() {
-  ImGui::TextDisabled("VECTOR FIELD TOOL");
-  int kind = int(vf_.tool.kind);
-  ImGui::RadioButton("Translate", &kind, int(VfToolKind::Translate));
-  ImGui::SameLine();
-  ImGui::RadioButton("Bend", &kind, int(VfToolKind::Rotate));
-  ImGui::SameLine();
-  ImGui::RadioButton("Twist", &kind, int(VfToolKind::Twist));
-  vf_.tool.kind = VfToolKind(kind);
-  const double diag = doc_.mesh ? bounding_box(doc_.mesh->V).diagonal() : 1.0;
-  float ri = float(vf_.tool.r_inner), ro = float(vf_.tool.r_outer);
-  ImGui::SetNextItemWidth(-90);
-  if (ImGui::SliderFloat("inner r", &ri, 0.0f, float(0.5 * diag), "%.3f")) {
-    vf_.tool.r_inner = std::min(double(ri), vf_.tool.r_outer * 0.95);
-    overlay_dirty_ = true;
+  VfFacts f;
+  f.mesh_diagonal = doc_.mesh ? bounding_box(doc_.mesh->V).diagonal() : 1.0;
+  f.volume0 = scene_.vf_volume0;
+  f.volume = scene_.vf_volume;
+  f.stroke_volume0 = scene_.stroke_volume0;
+  f.step_ms = vf_.last_step_ms;
+  f.steps = vf_.steps;
+  if (scene_.vf_base_key.binding) f.under = mode_info(vf_under_).label;
+  f.level_set = vf_.level_set;
+  f.ls_running = ls_task_.running();
+  if (f.ls_running) {
+    f.ls_fraction = ls_task_.fraction();
+    f.ls_stage = ls_task_.stage();
   }
-  ImGui::SetNextItemWidth(-90);
-  if (ImGui::SliderFloat("outer r", &ro, float(0.01 * diag), float(diag), "%.3f")) {
-    vf_.tool.r_outer = std::max(double(ro), vf_.tool.r_inner * 1.05 + 1e-9);
-    overlay_dirty_ = true;
+  if (ls_view_) {
+    f.ls_shown = true;
+    f.ls_voxels = static_cast<long long>(ls_view_->grid.active_voxels());
+    f.ls_triangles = static_cast<long long>(ls_view_->F.rows());
+    f.ls_volume = ls_view_->volume;
+    f.ls_volume0 = ls_view_->volume0;
+    f.ls_steps = ls_view_->steps;
+    f.ls_cfl_steps = ls_view_->cfl_steps;
+    f.ls_seconds = ls_last_seconds_;
+    f.ls_waiting = static_cast<int>(ls_pending_.steps.size());
   }
-  ImGui::TextWrapped("Click the surface to place the tool and drag: the inner sphere moves rigidly, "
-                     "the shell between the spheres blends. Drag a sphere's outline, Shift+wheel or Alt+wheel to resize.");
-  if (scene_.vf_volume0 != 0.0) {
-    const double drift = volume_drift(scene_.vf_volume0, scene_.vf_volume) * 100.0;
-    const double stroke = volume_drift(scene_.stroke_volume0, scene_.vf_volume) * 100.0;
-    ImGui::Text("Volume %.5g  (start %.5g)", scene_.vf_volume, scene_.vf_volume0);
-    ImGui::Text("Drift %+.4f %%   last stroke %+.4f %%", drift, scene_.stroke_volume0 != 0 ? stroke : 0.0);
-    ImGui::Text("Step %.1f ms, %d steps", vf_.last_step_ms, vf_.steps);
-  }
-  const int n = int(doc_.vf_strokes.size());
-  if (scene_.vf_base_key.binding)
-    ImGui::TextWrapped("%d stroke%s on top of the %s deformation", n, n == 1 ? "" : "s", mode_info(vf_under_).label);
-  else
-    ImGui::TextWrapped("%d stroke%s on the undeformed mesh", n, n == 1 ? "" : "s");
-  ImGui::BeginDisabled(n == 0);
-  if (ImGui::Button("Remove the strokes") && doc_.mesh) {
+  VfActions a;
+  a.tool_resized = [this] { overlay_dirty_ = true; };
+  a.remove_strokes = [this] {
+    if (!doc_.mesh) return;
     push_history({Which::Mesh, scene_.vf_base_serial, scene_.vf_positions, scene_.vf_base, "Remove strokes",
-                   std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes),
-                   std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
+                  std::make_shared<const std::vector<VfStroke>>(doc_.vf_strokes),
+                  std::make_shared<const std::vector<VfStroke>>(), nullptr, nullptr});
     vf_set_strokes({}, &scene_.vf_base);
-  }
-  ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Back to the deformation the strokes started from (Ctrl+Z brings them back).");
-  ls_draw_panel();
+  };
+  a.set_level_set = [this](bool on) { ls_set_enabled(on); };
+  a.export_surface = [this] {
+    if (!doc_.mesh || !ls_view_) return;
+    const std::string path = (doc_.mesh->path.empty() ? std::string("levelset") : doc_.mesh->path) + ".levelset.obj";
+    act("Export surface", [&] {
+      write_obj(path, make_mesh(ls_view_->V, ls_view_->F), ls_view_->V);
+      notify("Wrote the level-set surface to " + path + ".");
+    });
+  };
+  draw_vf_section(doc_, ui_, vf_.tool, vf_.ls_voxels_per_diagonal, f, a);
 }
 
 }  // namespace cd::editor

@@ -7,13 +7,11 @@
 // waits for the worker, so the view stays responsive however slow the
 // advection is. The mesh's own strokes are not touched: the level set is a
 // separate result, written with "Export surface".
-#include <imgui.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "core/geometry.hpp"
-#include "core/io/mesh_io.hpp"
 #include "core/progress.hpp"
 #include "editor/app.hpp"
 
@@ -126,44 +124,6 @@ void App::ls_upload() {
 
 bool App::ls_shown() const {
   return vf_.level_set && ls_view_ && doc_.mode == Mode::VectorField;
-}
-
-void App::ls_draw_panel() {
-  ImGui::Separator();
-  bool on = vf_.level_set;
-  ImGui::BeginDisabled(!doc_.mesh);
-  if (ImGui::Checkbox("Volume (level set)", &on)) ls_set_enabled(on);
-  vf_.ls_toggle_center[0] = 0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x);
-  vf_.ls_toggle_center[1] = 0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y);
-  ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Strokes move a voxel level set of the surface (OpenVDB) instead of the mesh's vertices: "
-                      "it never tangles and is re-extracted after each sub-stroke, so long pulls stay clean.");
-  if (!vf_.level_set) {
-    ImGui::SetNextItemWidth(-90);
-    ImGui::SliderInt("voxels/diag", &vf_.ls_voxels_per_diagonal, 64, 512);
-    return;
-  }
-  if (ls_task_.running()) {
-    char label[64];
-    std::snprintf(label, sizeof label, "%s %.0f%%", ls_task_.stage().c_str(), ls_task_.fraction() * 100.0);
-    ImGui::ProgressBar(float(ls_task_.fraction()), ImVec2(-1, 0), label);
-  }
-  if (ls_view_) {
-    ImGui::Text("%lld voxels, %lld triangles", static_cast<long long>(ls_view_->grid.active_voxels()),
-                static_cast<long long>(ls_view_->F.rows()));
-    ImGui::Text("Volume %.5g  drift %+.3f %%", ls_view_->volume,
-                ls_view_->volume0 != 0 ? 100.0 * (ls_view_->volume - ls_view_->volume0) / std::abs(ls_view_->volume0) : 0.0);
-    ImGui::Text("%d steps, %d CFL sub-steps; last %.2f s", ls_view_->steps, ls_view_->cfl_steps, ls_last_seconds_);
-    if (!ls_pending_.steps.empty()) ImGui::Text("%d steps waiting for the worker", int(ls_pending_.steps.size()));
-    if (ImGui::Button("Export surface") && doc_.mesh) {
-      const std::string path = (doc_.mesh->path.empty() ? std::string("levelset") : doc_.mesh->path) + ".levelset.obj";
-      act("Export surface", [&] {
-        write_obj(path, make_mesh(ls_view_->V, ls_view_->F), ls_view_->V);
-        notify("Wrote the level-set surface to " + path + ".");
-      });
-    }
-  }
 }
 
 }  // namespace cd::editor

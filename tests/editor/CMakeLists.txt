@@ -18,7 +18,7 @@ gtest_discover_tests(editor_model_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60
 add_executable(editor_panel_tests panel_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/popups.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/panels.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/selection_panel.cpp
-  ${CMAKE_SOURCE_DIR}/src/editor/levels_panel.cpp)
+  ${CMAKE_SOURCE_DIR}/src/editor/levels_panel.cpp ${CMAKE_SOURCE_DIR}/src/editor/vf_panel.cpp)
 target_include_directories(editor_panel_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_panel_tests PRIVATE cagedeform_core PkgConfig::IMGUI GTest::gtest GTest::gtest_main)
 gtest_discover_tests(editor_panel_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)

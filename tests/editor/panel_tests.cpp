@@ -28,6 +28,7 @@
 #include "editor/panels.hpp"
 #include "editor/popups.hpp"
 #include "editor/selection_panel.hpp"
+#include "editor/vf_panel.hpp"
 #include "editor/ui_state.hpp"
 
 namespace {
@@ -518,4 +519,61 @@ TEST(Popups, RecoveryOfferAnswersEnterRestoreEscapeLater) {
   im.click(ui.item_centres["Discard"], draw);
   EXPECT_EQ(answers, (std::vector<RecoveryChoice>{RecoveryChoice::Restore, RecoveryChoice::Later,
                                                    RecoveryChoice::Discard}));
+}
+
+// The vector-field section: the kinds set the tool, the inner radius stays
+// below 0.95 of the outer one and the outer above 1.05 of the inner one
+// whatever the slider is dragged to, "Remove the strokes" waits for a stroke
+// and the level-set toggle for a mesh.
+TEST(Panels, VectorFieldSectionKeepsTheRadiiApartAndWaitsForStrokes) {
+  Headless im;
+  UiState ui;
+  cd::editor::Document doc;
+  cd::VfTool tool;
+  tool.r_inner = 0.5;
+  tool.r_outer = 2.0;
+  int voxels = 128;
+  cd::editor::VfFacts facts;
+  facts.mesh_diagonal = 10.0;  // inner r: 0..5, outer r: 0.1..10
+  int resized = 0, removed = 0;
+  std::vector<bool> level_set;
+  cd::editor::VfActions act;
+  act.tool_resized = [&] { ++resized; };
+  act.remove_strokes = [&] { ++removed; };
+  act.set_level_set = [&](bool on) { level_set.push_back(on); };
+  act.export_surface = [] {};
+  const auto draw = in_side_window([&] { cd::editor::draw_vf_section(doc, ui, tool, voxels, facts, act); });
+  im.frame(draw);
+  im.click(ui.item_centres["Twist"], draw);
+  EXPECT_EQ(tool.kind, cd::VfToolKind::Twist);
+  im.click(ui.item_centres["Bend"], draw);
+  EXPECT_EQ(tool.kind, cd::VfToolKind::Rotate);
+
+  // the sliders' frames span the side window's content less 90 pixels for the label
+  const float pad = ImGui::GetStyle().WindowPadding.x, left = pad + 3, right = 330 - pad - 90 - 3;
+  // inner r pulled to its right end (about 5): held at 0.95 of the outer radius
+  std::array<float, 2> p = {right, ui.item_centres["inner r"][1]};
+  im.click(p, draw);
+  EXPECT_DOUBLE_EQ(tool.r_inner, 0.95 * 2.0);
+  // outer r pulled to its left end (about 0.1): held at 1.05 of the inner radius
+  p = {left, ui.item_centres["outer r"][1]};
+  im.click(p, draw);
+  EXPECT_NEAR(tool.r_outer, 1.05 * 1.9, 1e-8);
+  EXPECT_GT(tool.r_outer, tool.r_inner);
+  EXPECT_GE(resized, 2);
+
+  im.click(ui.item_centres["Remove the strokes"], draw);
+  EXPECT_EQ(removed, 0);  // no stroke: disabled
+  doc.vf_strokes.emplace_back();
+  im.frame(draw);
+  im.click(ui.item_centres["Remove the strokes"], draw);
+  EXPECT_EQ(removed, 1);
+
+  im.click(ui.item_centres["Volume (level set)"], draw);
+  EXPECT_TRUE(level_set.empty());  // no mesh: disabled
+  doc.set_mesh(std::make_shared<cd::Mesh>(), "m.obj");
+  im.frame(draw);
+  im.click(ui.item_centres["Volume (level set)"], draw);
+  EXPECT_EQ(level_set, std::vector<bool>{true});
+  EXPECT_EQ(voxels, 128);
 }
