@@ -19,7 +19,6 @@
 #include "core/control.hpp"
 #include "core/deformer.hpp"
 #include "core/mesh.hpp"
-#include "core/levelset/level_set.hpp"
 #include "core/methods/vector_field.hpp"
 #include "core/autocage.hpp"
 #include "core/keyframes.hpp"
@@ -39,6 +38,7 @@
 #include "editor/mesh_view.hpp"
 #include "editor/modal_transform.hpp"
 #include "editor/pose_edit.hpp"
+#include "editor/level_set_worker.hpp"
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
 #include "editor/outside_view.hpp"
@@ -91,16 +91,6 @@ struct VfUi {
 };
 
 // The level set of the vector-field mode and the surface extracted from it.
-struct LevelSetView {
-  LevelSet grid;
-  MatrixX3d V;
-  MatrixX3i F;
-  double volume = 0.0, volume0 = 0.0;  // of the extracted surface; volume0 when voxelised
-  int steps = 0, cfl_steps = 0;
-  std::int64_t voxels_touched = 0;
-  std::vector<std::string> warnings;
-};
-
 struct KeyEvent {
   int key, mods;
 };
@@ -261,13 +251,8 @@ class App {
   bool overlay_dirty_ = false;
   // "Volume (level set)" (src/editor/vfield_levelset.cpp): the shown level
   // set, the worker advecting the next sub-stroke, the steps dragged since.
-  std::shared_ptr<const LevelSetView> ls_view_;
-  Task<LevelSetView> ls_task_;
-  VfStroke ls_pending_;
-  double ls_last_seconds_ = 0.0;
+  LevelSetWorker ls_;
   void ls_set_enabled(bool on);
-  void ls_push_step(const VfTool& before, const VfStep& step);
-  void ls_send();
   void ls_poll();
   void ls_upload();
   bool ls_shown() const;

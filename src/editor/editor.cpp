@@ -273,7 +273,7 @@ void App::frame() {
   // (a message that expires, the autosave check).
   const double now0 = glfwGetTime();
   const bool tasks = bind_.running() || loader_.running() || layer_task_.running() || auto_cage_task_.running() ||
-                     sequence_task_.running() || ls_task_.running() || lv_.binder.running() || lv_.checker.running();
+                     sequence_task_.running() || ls_.running() || lv_.binder.running() || lv_.checker.running();
   // After input ImGui needs a few frames to settle (hover, popups): 0.3 s of
   // them, or 20 ms (the input's frame and one more) while a task runs, whose
   // worker gets the cores only between frames: on llvmpipe each frame of a

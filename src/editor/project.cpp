@@ -253,13 +253,13 @@ void App::workflow_state(json& j) const {
              {"stroking", vf_.stroking}};
   j["level_set"] = {{"enabled", vf_.level_set},
                     {"toggle", ui_.centre("Volume (level set)")},
-                    {"running", ls_task_.running()},
-                    {"pending_steps", ls_pending_.steps.size()},
-                    {"steps", ls_view_ ? ls_view_->steps : 0},
-                    {"voxels", ls_view_ ? ls_view_->grid.active_voxels() : 0},
-                    {"triangles", ls_view_ ? ls_view_->F.rows() : 0},
-                    {"volume", ls_view_ ? ls_view_->volume : 0.0},
-                    {"volume0", ls_view_ ? ls_view_->volume0 : 0.0}};
+                    {"running", ls_.running()},
+                    {"pending_steps", ls_.waiting_steps()},
+                    {"steps", ls_.view() ? ls_.view()->steps : 0},
+                    {"voxels", ls_.view() ? ls_.view()->grid.active_voxels() : 0},
+                    {"triangles", ls_.view() ? ls_.view()->F.rows() : 0},
+                    {"volume", ls_.view() ? ls_.view()->volume : 0.0},
+                    {"volume0", ls_.view() ? ls_.view()->volume0 : 0.0}};
 }
 
 void App::workflow_quit() {

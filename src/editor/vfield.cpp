@@ -180,7 +180,7 @@ bool App::vf_handle_input() {
         validate_vf_step(step);
         const VfTool before = tool;
         tool = vf_tool_at(tool, step, 1.0);
-        ls_push_step(before, step);
+        ls_.push_step(before, step);
         ++vf_.steps;
         overlay_dirty_ = true;
       });
@@ -314,21 +314,21 @@ void App::vf_draw_panel() {
   f.steps = vf_.steps;
   if (scene_.vf_base_key.binding) f.under = mode_info(vf_under_).label;
   f.level_set = vf_.level_set;
-  f.ls_running = ls_task_.running();
+  f.ls_running = ls_.running();
   if (f.ls_running) {
-    f.ls_fraction = ls_task_.fraction();
-    f.ls_stage = ls_task_.stage();
+    f.ls_fraction = ls_.fraction();
+    f.ls_stage = ls_.stage();
   }
-  if (ls_view_) {
+  if (const auto& view = ls_.view()) {
     f.ls_shown = true;
-    f.ls_voxels = static_cast<long long>(ls_view_->grid.active_voxels());
-    f.ls_triangles = static_cast<long long>(ls_view_->F.rows());
-    f.ls_volume = ls_view_->volume;
-    f.ls_volume0 = ls_view_->volume0;
-    f.ls_steps = ls_view_->steps;
-    f.ls_cfl_steps = ls_view_->cfl_steps;
-    f.ls_seconds = ls_last_seconds_;
-    f.ls_waiting = static_cast<int>(ls_pending_.steps.size());
+    f.ls_voxels = static_cast<long long>(view->grid.active_voxels());
+    f.ls_triangles = static_cast<long long>(view->F.rows());
+    f.ls_volume = view->volume;
+    f.ls_volume0 = view->volume0;
+    f.ls_steps = view->steps;
+    f.ls_cfl_steps = view->cfl_steps;
+    f.ls_seconds = ls_.last_seconds();
+    f.ls_waiting = ls_.waiting_steps();
   }
   VfActions a;
   a.tool_resized = [this] { overlay_dirty_ = true; };
@@ -341,10 +341,11 @@ void App::vf_draw_panel() {
   };
   a.set_level_set = [this](bool on) { ls_set_enabled(on); };
   a.export_surface = [this] {
-    if (!doc_.mesh || !ls_view_) return;
+    const std::shared_ptr<const LevelSetView> view = ls_.view();
+    if (!doc_.mesh || !view) return;
     const std::string path = (doc_.mesh->path.empty() ? std::string("levelset") : doc_.mesh->path) + ".levelset.obj";
     act("Export surface", [&] {
-      write_obj(path, make_mesh(ls_view_->V, ls_view_->F), ls_view_->V);
+      write_obj(path, make_mesh(view->V, view->F), view->V);
       notify("Wrote the level-set surface to " + path + ".");
     });
   };

@@ -14,6 +14,16 @@ target_include_directories(editor_model_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(editor_model_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(editor_model_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)
 
+# The vector-field mode's level-set worker (OpenVDB when the build has it).
+add_executable(editor_levelset_tests level_set_worker_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/level_set_worker.cpp)
+target_include_directories(editor_levelset_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(editor_levelset_tests PRIVATE cagedeform_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(editor_levelset_tests PRIVATE CAGEDEFORM_TEST_DATA="${CMAKE_BINARY_DIR}/test-data")
+if(CAGEDEFORM_HAVE_LEVELSET)
+  target_link_libraries(editor_levelset_tests PRIVATE cagedeform_levelset)
+endif()
+gtest_discover_tests(editor_levelset_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)
+
 # The popups as free functions, drawn by a Dear ImGui context with no window and no GL.
 add_executable(editor_panel_tests panel_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/popups.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/panels.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
