@@ -1,5 +1,4 @@
 #pragma once
-#include <algorithm>
 // The editor application: the document (document.hpp), what is drawn from it
 // (Scene, MeshView), the UI state (one struct, in the polyscope style), the
 // undo history, the workers, and the frame loop pieces.
@@ -45,6 +44,7 @@
 #include "editor/render_origin.hpp"
 #include "editor/renderer.hpp"
 #include "editor/scene_load.hpp"
+#include "editor/state_snapshot.hpp"
 #include "editor/task.hpp"
 #include "editor/ui_state.hpp"
 
@@ -142,17 +142,6 @@ class App {
   // last written: the file never lags what it shows.
   void note_state_changes();
   void write_state_file();
-  // Reads the top-level windows ImGui drew this frame into drawn_windows_
-  // (back to front: name, x, y, width, height in window pixels).
-  void note_drawn_windows();
-  struct DrawnWindow {
-    std::string name;
-    float rect[4];
-    bool operator==(const DrawnWindow& o) const {
-      return name == o.name && std::equal(rect, rect + 4, o.rect);
-    }
-  };
-  void capture(const std::string& path);
 
   // actions (each may throw; run through act())
   void act(const char* what, const std::function<void()>& f);

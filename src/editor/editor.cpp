@@ -349,7 +349,7 @@ void App::frame() {
 
   ImGui::Render();
   if (!options_.state_path.empty()) {
-    note_drawn_windows();
+    drawn_windows_ = drawn_windows();
     note_state_changes();
   }
   const std::uint64_t uploads_before = upload_count_;
@@ -376,7 +376,7 @@ void App::frame() {
                        (doc_.mesh || ui_.error_pending);
     if (ready && ++frames_after_ready_ >= 4) {
       if (!doc_.mesh) exit_code_ = 1;
-      capture(options_.screenshot_path);
+      capture_png(window_, options_.screenshot_path);
       quit_ = true;
     }
   }
@@ -384,7 +384,7 @@ void App::frame() {
     const std::string p = pending_capture_;
     pending_capture_.clear();
     act("Screenshot", [&] {
-      capture(p);
+      capture_png(window_, p);
       notify("Saved " + p);
     });
   }

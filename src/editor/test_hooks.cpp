@@ -1,62 +1,14 @@
-// The test hooks, apart from the frame loop: the --state-file snapshot (what
-// the editor holds and where things are on screen) and PNG screenshots.
-#include "editor/editor.hpp"
-#include <imgui.h>
-#include <imgui_internal.h>  // GetTopMostPopupModal
-#include <backends/imgui_impl_glfw.h>
-#include <backends/imgui_impl_opengl3.h>
-#include <stb_image_write.h>
-#include <unistd.h>
-#include <algorithm>
-#include <chrono>
-#include <filesystem>
+// The --state-file snapshot (what the editor holds and where things are on
+// screen) composed from its pieces (state_snapshot.hpp, workflow_state,
+// levels_state, locals_state), and when it is written.
 #include <glm/gtc/type_ptr.hpp>
-#include <iostream>
 #include <nlohmann/json.hpp>
-#include <thread>
+
 #include "core/io/atomic_file.hpp"
-#include "core/resources.hpp"
 #include "core/weight_storage.hpp"
 #include "editor/app.hpp"
-#include "editor/gl.hpp"
 
 namespace cd::editor {
-
-void App::capture(const std::string& path) {
-  int w = 0, h = 0;
-  glfwGetFramebufferSize(window_, &w, &h);
-  std::vector<unsigned char> px(static_cast<size_t>(w) * h * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
-  std::vector<unsigned char> rgb(static_cast<size_t>(w) * h * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < 3; ++k)
-        rgb[(static_cast<size_t>(y) * w + x) * 3 + k] = px[(static_cast<size_t>(h - 1 - y) * w + x) * 4 + k];
-  // encode to memory, then write atomically
-  std::vector<unsigned char> png;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) {
-        auto* out = static_cast<std::vector<unsigned char>*>(ctx);
-        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
-      },
-      &png, w, h, 3, rgb.data(), w * 3);
-  if (png.empty()) throw IOError("cannot encode the screenshot " + path + ".");
-  write_file_atomically(
-      path, [&](std::ostream& os) { os.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size())); },
-      true);
-}
-
-// Popups and modals count as windows, tooltips and child windows do not.
-void App::note_drawn_windows() {
-  std::vector<DrawnWindow> drawn;
-  for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
-    const bool top_level = !(w->Flags & (ImGuiWindowFlags_ChildWindow | ImGuiWindowFlags_Tooltip));
-    if (top_level && w->Active && !w->Hidden) drawn.push_back({w->Name, {w->Pos.x, w->Pos.y, w->Size.x, w->Size.y}});
-  }
-  drawn_windows_ = std::move(drawn);
-}
 
 nlohmann::json App::state_json(bool with_mesh) const {
   nlohmann::json j;
@@ -106,39 +58,10 @@ nlohmann::json App::state_json(bool with_mesh) const {
   j["gizmo_options"] = {{"local", ui_.local_axes}, {"pivot", ui_.pivot}, {"cursor_set", ui_.cursor_set},
                         {"cursor", {ui_.cursor.x, ui_.cursor.y, ui_.cursor.z}}};
   if (has_editable_control()) {
-    const auto& c = active();
-    std::vector<double> pts(c.posed.data(), c.posed.data() + c.posed.size());
-    std::vector<double> rest(c.rest->points.data(), c.rest->points.data() + c.rest->points.size());
-    std::vector<double> scr;
-    for (int i = 0; i < c.size(); ++i) {
-      glm::dvec3 s(0.0);
-      camera_.project(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)), vp, s);
-      scr.insert(scr.end(), {s.x, s.y, s.z});
-    }
-    std::vector<int> sel;
-    for (int i = 0; i < c.size(); ++i)
-      if (c.selected[i]) sel.push_back(i);
-    j["control"] = {{"points", pts}, {"rest", rest}, {"screen", scr}, {"selected", sel}};
-    if (!sel.empty()) {
-      const glm::dvec3 cc = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point();
-      glm::dvec3 s(0.0);
-      camera_.project(cc, vp, s);
-      nlohmann::json g;
-      g["centre"] = {s.x, s.y};
-      g["pivot"] = {cc.x, cc.y, cc.z};
-      for (int a = 0; a < 3; ++a) {
-        const glm::dvec2 t = gizmo_.axis_tip(camera_, vp, cc, a);
-        g["tips"].push_back({t.x, t.y});
-        const glm::dvec3 ax = gizmo_.frame[a];
-        g["axes"].push_back({ax.x, ax.y, ax.z});
-        glm::dvec2 q[4];
-        if (gizmo_.mode == GizmoMode::Translate && gizmo_.plane_quad(camera_, vp, cc, a, q))
-          g["planes"].push_back({{q[0].x, q[0].y}, {q[1].x, q[1].y}, {q[2].x, q[2].y}, {q[3].x, q[3].y}});
-        else
-          g["planes"].push_back(nullptr);
-      }
-      j["gizmo"] = g;
-    }
+    j["control"] = control_snapshot(active(), camera_, vp);
+    if (active().num_selected() > 0)
+      j["gizmo"] = gizmo_snapshot(gizmo_, camera_, vp,
+                                  ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point());
   }
   j["shader_dir"] = shader_dir_;
   if (doc_.mesh) {
