@@ -306,7 +306,6 @@ class App {
   std::string state_print_, state_written_;  // the snapshot now and as last written (note_state_changes)
   double full_scene_ms_ = 0.0;  // the last full-resolution scene's draw and present
   int redraw_frames_ = 0;                       // frames still to draw after a change without input
-  long idle_waits_ = 0, busy_frames_ = 0;       // frames that slept on events / ran back to back
   double last_activity_ = 0.0, last_frame_start_ = 0.0;
   std::string shader_dir_;
   std::string last_save_folder_;

@@ -42,6 +42,7 @@ std::optional<TaskResult<Binding>> BindService::poll() {
     ++completed_;
     key_ = asked_;
     seconds_ = r->seconds;
+    waited_ = r->waited;
   } else {
     error_ = r->error;
   }
@@ -59,7 +60,7 @@ void BindService::forget() {
   binding_ = nullptr;
   ++serial_;
   key_ = BindKey{};
-  seconds_ = 0.0;
+  seconds_ = waited_ = 0.0;
 }
 
 bool BindService::fits(const ControlState& c, Which which, int num_vertices) const {

@@ -50,6 +50,7 @@ class BindService {
   const BindKey& key() const { return key_; }         // what binding() was computed for
   int grid() const { return key_.grid; }              // harmonic: binding()'s grid; 0: another method
   double seconds() const { return seconds_; }         // how long binding()'s bind took
+  double waited() const { return waited_; }           // from its end until poll() took it
   int completed() const { return completed_; }        // binds that succeeded so far
   // Bumps whenever binding() is replaced (even by a binding at the same address).
   std::uint64_t serial() const { return serial_; }
@@ -68,7 +69,7 @@ class BindService {
   std::string method_, error_;
   std::shared_ptr<const Binding> binding_;
   BindKey key_;
-  double seconds_ = 0.0;
+  double seconds_ = 0.0, waited_ = 0.0;
   int completed_ = 0;
   std::uint64_t serial_ = 0;
 };

@@ -95,6 +95,7 @@ bool App::init_window(std::string& err) {
     err = "cannot open a window: GLFW could not initialise (is there a display? set DISPLAY or run under xvfb-run).";
     return false;
   }
+  task_done_hook().store(&glfwPostEmptyEvent);  // a finished bind or load wakes the sleeping loop
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -119,6 +120,7 @@ bool App::init_window(std::string& err) {
   window_ = glfwCreateWindow(w, h, "cagedeform", nullptr, nullptr);
   if (!window_) {
     err = "cannot create an OpenGL 3.3 core window; the driver does not offer one.";
+    task_done_hook().store(nullptr);
     glfwTerminate();
     return false;
   }
@@ -261,6 +263,7 @@ int App::run() {
   ImGui::DestroyContext();
   renderer_.reset();  // GL objects go before the context
   glfwDestroyWindow(window_);
+  task_done_hook().store(nullptr);
   glfwTerminate();
   return exit_code_;
 }
@@ -300,7 +303,6 @@ void App::frame() {
     else glfwWaitEvents();
     wait_ms = (glfwGetTime() - now0) * 1000.0;
   }
-  ++(wait_ms > 0 ? idle_waits_ : busy_frames_);
   const double t_start = glfwGetTime();
   const double interval = (t_start - last_frame_start_) * 1000.0;
   last_frame_start_ = t_start;

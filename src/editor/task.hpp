@@ -4,6 +4,7 @@
 // frame. Starting a new job cancels the running one without waiting for it:
 // the old thread retires and is joined once it has noticed the cancel, so the
 // UI thread never blocks on a slow method.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -26,12 +27,22 @@
 
 namespace cd::editor {
 
+// Called on the worker's thread as each job ends (done, failed or
+// cancelled), so that a UI loop asleep in glfwWaitEvents wakes at once to
+// take the result instead of at its next timeout; null: nothing is called.
+// The editor sets glfwPostEmptyEvent, which any thread may call.
+inline std::atomic<void (*)()>& task_done_hook() {
+  static std::atomic<void (*)()> hook{nullptr};
+  return hook;
+}
+
 template <class T>
 struct TaskResult {
   std::shared_ptr<T> value;  // null when the job failed
   std::string error;         // one sentence when it failed
   double seconds = 0.0;
   std::uint64_t tag = 0;  // what the caller attached to the job
+  double waited = 0.0;    // seconds from the job's end to the poll that took it
 };
 
 template <class T>
@@ -69,6 +80,7 @@ class Task {
       }
       state->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - state->t0).count();
       state->done.store(true, std::memory_order_release);
+      if (void (*wake)() = task_done_hook().load()) wake();
     });
   }
 
@@ -104,7 +116,8 @@ class Task {
     auto s = current_.state;
     current_ = Running{};
     if (s->cancelled) return std::nullopt;
-    return TaskResult<T>{s->value, s->error, s->seconds, s->tag};
+    const double since_start = std::chrono::duration<double>(std::chrono::steady_clock::now() - s->t0).count();
+    return TaskResult<T>{s->value, s->error, s->seconds, s->tag, std::max(0.0, since_start - s->seconds)};
   }
 
  private:

@@ -31,10 +31,10 @@ nlohmann::json App::state_json(bool with_mesh) const {
   j["binding_method"] = bind_.binding() ? bind_.binding()->method : "";
   j["binding_grid"] = bind_.binding() ? bind_.grid() : 0;
   j["bind_seconds"] = bind_.seconds();
+  j["bind_waited"] = bind_.waited();  // from the bind's end to the frame that took it
   j["binds_done"] = bind_.completed();
   j["weight_matrices_reused"] = weight_matrices_reused();
   j["grid_field"] = {ui_.grid_field[0], ui_.grid_field[1]};
-  j["idle_waits"] = idle_waits_;
   j["bind_running"] = bind_.running();
   j["loading"] = loader_.running();
   j["undo_steps"] = history_.undo_size();

@@ -73,7 +73,7 @@ foreach(name DrawnWithoutDiagonals ExportPosedCageKeepsTheFaces QgcBindsTheCageA
 endforeach()
 foreach(name IdleSleeps VectorFieldOnFfdPose HarmonicGridRebinds NewCageDropsOldEdits SessionInRecentFiles
              NoCageDialogChangesNothing NumpadViews ModalTransformsTyped
-             RebindReusesTheReplacedBindingsStorage ShortcutsStayUnderTheFileBrowser)
+             RebindReusesTheReplacedBindingsStorage AFinishedBindWakesTheSleepingLoop ShortcutsStayUnderTheFileBrowser)
   add_test(NAME editor.fixes.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Fixes.${name})

@@ -342,6 +342,27 @@ TEST(Fixes, RebindReusesTheReplacedBindingsStorage) {
   EXPECT_GE(s3.value("weight_matrices_reused", 0), 1);
 }
 
+// A bind that ends while the loop sleeps wakes it: the frame that takes the
+// result comes within a frame or two of the bind's end, not at the loop's
+// next progress redraw (four a second). Without the wake-up the wait would
+// be spread over 0..250 ms, so four rebinds all under 100 ms would happen by
+// chance 2.6% of the time.
+TEST(Fixes, AFinishedBindWakesTheSleepingLoop) {
+  const fs::path dir = workdir("wake");
+  Editor ed(dir, {"--method", "harmonic", "--grid", "160"});
+  ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
+              "the default scene bound");
+  for (int k = 2; k <= 5; ++k) {
+    std::this_thread::sleep_for(300ms);
+    xdo("key ctrl+b");
+    const json s = ed.wait_for([k](const json& j) { return is_bound(j) && j.value("binds_done", 0) >= k; }, 120s,
+                               "bound again with Ctrl+B");
+    const double bind = s.value("bind_seconds", 0.0), waited = s.value("bind_waited", 1.0);
+    std::printf("rebind %d: %.3f s, taken %.1f ms after it ended\n", k, bind, waited * 1000.0);
+    ASSERT_GT(bind, 0.3) << "the bind is too short for the loop to fall asleep during it";
+    EXPECT_LT(waited, 0.1) << "rebind " << k;
+  }
+}
 
 // The shortcuts window (F1) stays under the file browser and does not show
 // through it: ImGui's display order (through the state file) puts the browser
