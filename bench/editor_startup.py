@@ -12,6 +12,7 @@ ap.add_argument("bin"); ap.add_argument("mesh"); ap.add_argument("cage"); ap.add
 ap.add_argument("--runs", type=int, default=3)
 ap.add_argument("--display", default=":97")
 a = ap.parse_args()
+a.bin, a.mesh, a.cage = (os.path.abspath(p) for p in (a.bin, a.mesh, a.cage))  # the editor runs in its own folder
 
 xvfb = None
 if subprocess.call(["xdpyinfo", "-display", a.display], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) != 0:
