@@ -6,7 +6,7 @@
 # the scene loader, the scene resolution, the pose edit):
 # plain unit tests; no GL is linked.
 add_executable(editor_model_tests history_tests.cpp document_tests.cpp deform_step_tests.cpp
-  control_uploads_tests.cpp scene_resolution_tests.cpp scene_load_tests.cpp pose_edit_tests.cpp
+  control_uploads_tests.cpp scene_resolution_tests.cpp scene_load_tests.cpp pose_edit_tests.cpp task_tests.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/deform_step.cpp ${CMAKE_SOURCE_DIR}/src/editor/bind_service.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/scene_load.cpp ${CMAKE_SOURCE_DIR}/src/editor/pose_edit.cpp)
