@@ -1,6 +1,7 @@
 #include "core/session.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -532,6 +533,11 @@ void Autosaver::mark_saved() {
   dirty_ = false;
   discard_recovery(recovery_path(session_path_));
   last_path_.clear();
+}
+
+double Autosaver::seconds_until_due(std::chrono::steady_clock::time_point now) const {
+  if (!dirty_) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, interval_ - std::chrono::duration<double>(now - since_).count());
 }
 
 bool Autosaver::tick(const Session& s, std::chrono::steady_clock::time_point now) {

@@ -169,6 +169,9 @@ class Autosaver {
   bool dirty() const { return dirty_; }
   // Returns true when it wrote the recovery copy of s.
   bool tick(const Session& s, std::chrono::steady_clock::time_point now);
+  // Seconds from now until tick() would write (0: it would now); infinity
+  // while nothing is unsaved. A loop that sleeps can wake just then.
+  double seconds_until_due(std::chrono::steady_clock::time_point now) const;
   const std::string& last_written() const { return last_path_; }
 
  private:

@@ -108,9 +108,11 @@ void App::workflow_frame() {
     changed_ = true;
   }
 
-  // autosave: at most one look a second while there are unsaved changes
+  // autosave: once the copy is due (the interval since the first unsaved
+  // change, or since the last copy), and after a failure not again within a second
   const double t = glfwGetTime();
   if (autosaver_->dirty() && doc_.mesh && options_.screenshot_path.empty() && ui_.drag != UiState::Drag::Gizmo &&
+      autosaver_->seconds_until_due(std::chrono::steady_clock::now()) <= 0.0 &&
       t - wf_.last_autosave_check >= std::min(1.0, autosave_interval())) {
     wf_.last_autosave_check = t;
     try {

@@ -4,6 +4,7 @@
 // save, and the autosave/recovery cycle.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -217,10 +218,14 @@ TEST_F(SessionTest, AutosaveWritesRecoveryEvery30sAndIsOfferedOnNextStart) {
   cd::Autosaver autosave(session_path, 30.0);
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(autosave.tick(s, t0 + std::chrono::seconds(60)));  // nothing changed
+  EXPECT_TRUE(std::isinf(autosave.seconds_until_due(t0)));
   autosave.mark_changed(t0);
   s.posed_points.row(1) += Eigen::RowVector3d(0.0, 0.2, 0.0);
+  EXPECT_DOUBLE_EQ(autosave.seconds_until_due(t0 + std::chrono::seconds(10)), 20.0);
   EXPECT_FALSE(autosave.tick(s, t0 + std::chrono::seconds(10)));
+  EXPECT_DOUBLE_EQ(autosave.seconds_until_due(t0 + std::chrono::seconds(31)), 0.0);
   EXPECT_TRUE(autosave.tick(s, t0 + std::chrono::seconds(31)));
+  EXPECT_DOUBLE_EQ(autosave.seconds_until_due(t0 + std::chrono::seconds(40)), 21.0);  // 30 s after the copy
   EXPECT_FALSE(autosave.tick(s, t0 + std::chrono::seconds(40)));  // next one 30 s later
   EXPECT_TRUE(autosave.tick(s, t0 + std::chrono::seconds(62)));
   const std::string rec = autosave.last_written();

@@ -55,6 +55,8 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
 // Idle (bound, no input, nothing running), the loop sleeps on events: over
 // three seconds it draws at most a couple of frames (it drew four a second
 // while polling with a timeout), and it answers input at once afterwards.
+// With unsaved changes it still sleeps until the recovery copy is due (it
+// used to wake once a second to look).
 TEST(Fixes, IdleSleeps) {
   const fs::path dir = workdir("idle");
   const fs::path log = dir / "frames.txt";
@@ -73,6 +75,14 @@ TEST(Fixes, IdleSleeps) {
   // the frame's log line is written after its state snapshot: give it a moment
   for (int k = 0; k < 40 && logged_frames(log) <= n1; ++k) std::this_thread::sleep_for(50ms);
   EXPECT_GT(logged_frames(log), n1);
+  // with unsaved changes (every point moved by G X 1) it sleeps too: the
+  // loop wakes when the recovery copy is due (30 s), not to look for it
+  for (const char* k : {"g", "x", "1", "Return"}) xdo(std::string("key ") + k);
+  ed.wait_for([](const json& s) { return s.value("undo_steps", 0) == 1; }, 10s, "G X 1");
+  std::this_thread::sleep_for(9s);
+  const int n2 = logged_frames(log);
+  std::this_thread::sleep_for(4s);
+  EXPECT_LE(logged_frames(log) - n2, 1) << "frames drawn in 4 s of idle with unsaved changes";
 }
 
 // Vector field over an FFD pose: pose a lattice point, press 5: the mesh
