@@ -27,14 +27,12 @@ void LevelSetWorker::stop() {
   task_.cancel();
   pending_ = VfStroke{};
   view_.reset();
-  voxelising_ = false;
 }
 
 void LevelSetWorker::start(MatrixX3d V, MatrixX3i F, int voxels_per_diagonal) {
   stop();
 #ifdef CAGEDEFORM_HAVE_LEVELSET
   const double voxel = bounding_box(V).diagonal() / double(voxels_per_diagonal);
-  voxelising_ = true;
   task_.start([V = std::move(V), F = std::move(F), voxel](Progress& p) {
     p.set_stage("voxelising");
     std::vector<std::string> warnings;
@@ -54,7 +52,7 @@ void LevelSetWorker::start(MatrixX3d V, MatrixX3i F, int voxels_per_diagonal) {
 }
 
 void LevelSetWorker::push_step(const VfTool& before, const VfStep& step) {
-  if (!view_ && !voxelising_) return;
+  if (!view_ && !task_.running()) return;  // nothing voxelised or being voxelised
   if (pending_.steps.empty()) pending_.start = before;
   pending_.steps.push_back(step);
   send();
@@ -84,7 +82,6 @@ void LevelSetWorker::send() {
 LevelSetWorker::Polled LevelSetWorker::poll() {
   Polled out;
   if (auto r = task_.poll()) {
-    voxelising_ = false;
     if (r->value) {
       view_ = std::shared_ptr<const LevelSetView>(r->value);
       last_seconds_ = r->seconds;

@@ -64,7 +64,6 @@ class LevelSetWorker {
   Task<LevelSetView> task_;
   std::shared_ptr<const LevelSetView> view_;
   VfStroke pending_;  // the steps not sent yet; start is the tool before the first
-  bool voxelising_ = false;
   double last_seconds_ = 0.0;
 };
 
