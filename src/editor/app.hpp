@@ -90,7 +90,6 @@ struct VfUi {
   int ls_voxels_per_diagonal = 128;  // its voxel size (the command line's default is 256)
 };
 
-// The level set of the vector-field mode and the surface extracted from it.
 struct KeyEvent {
   int key, mods;
 };
