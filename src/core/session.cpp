@@ -541,8 +541,7 @@ double Autosaver::seconds_until_due(std::chrono::steady_clock::time_point now) c
 }
 
 bool Autosaver::tick(const Session& s, std::chrono::steady_clock::time_point now) {
-  if (!dirty_) return false;
-  if (std::chrono::duration<double>(now - since_).count() < interval_) return false;
+  if (seconds_until_due(now) > 0.0) return false;  // nothing unsaved, or not due yet
   last_path_ = write_recovery(s, session_path_);
   since_ = now;
   return true;

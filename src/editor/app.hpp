@@ -338,6 +338,10 @@ class App {
   void poll_session();
   void offer_recovery();  // the autosaved copies, one at a time, and the answer carried out
   void update_title();
+  // Seconds until the autosave may next write the recovery copy: when it is
+  // due, and not within a second of the last look; infinity while nothing
+  // is unsaved. The frame loop sleeps until then; workflow_frame looks at 0.
+  double autosave_due_in() const;
   // timeline (timeline.cpp)
   void draw_timeline();
   void set_frame(double frame);

@@ -298,9 +298,7 @@ void App::frame() {
   } else {
     double timeout = tasks ? 0.25 : 1e9;  // progress 4 times a second: each redraw takes the bind's cores
     for (const auto& t : ui_.toasts) timeout = std::min(timeout, std::max(0.0, t.until - now0) + 0.01);
-    if (autosaver_ && autosaver_->dirty())  // wake when the recovery copy is due
-      timeout = std::min(timeout, std::max(autosaver_->seconds_until_due(std::chrono::steady_clock::now()),
-                                           wf_.last_autosave_check + 1.0 - now0) + 0.01);
+    timeout = std::min(timeout, std::max(0.0, autosave_due_in()) + 0.01);  // the recovery copy falls due
     if (timeout < 1e9) glfwWaitEventsTimeout(timeout);
     else glfwWaitEvents();
     wait_ms = (glfwGetTime() - now0) * 1000.0;

@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -110,11 +111,8 @@ void App::workflow_frame() {
 
   // autosave: once the copy is due (the interval since the first unsaved
   // change, or since the last copy), and after a failure not again within a second
-  const double t = glfwGetTime();
-  if (autosaver_->dirty() && doc_.mesh && options_.screenshot_path.empty() && ui_.drag != UiState::Drag::Gizmo &&
-      autosaver_->seconds_until_due(std::chrono::steady_clock::now()) <= 0.0 &&
-      t - wf_.last_autosave_check >= std::min(1.0, autosave_interval())) {
-    wf_.last_autosave_check = t;
+  if (doc_.mesh && options_.screenshot_path.empty() && ui_.drag != UiState::Drag::Gizmo && autosave_due_in() <= 0.0) {
+    wf_.last_autosave_check = glfwGetTime();
     try {
       if (autosaver_->tick(make_session(wf_.session_path, true), std::chrono::steady_clock::now())) changed_ = true;
     } catch (const std::exception& e) {
@@ -122,6 +120,12 @@ void App::workflow_frame() {
     }
   }
   update_title();
+}
+
+double App::autosave_due_in() const {
+  if (!autosaver_ || !autosaver_->dirty()) return std::numeric_limits<double>::infinity();
+  const double retry = wf_.last_autosave_check + std::min(1.0, autosave_interval()) - glfwGetTime();
+  return std::max(autosaver_->seconds_until_due(std::chrono::steady_clock::now()), retry);
 }
 
 void App::workflow_draw() {
