@@ -215,9 +215,9 @@ void App::request_bind() {
   BindOptions opt;
   opt.grid = doc_.grid;
   opt.basis = doc_.basis == 0 ? "bernstein" : "bspline";
-  // every core: the worker runs at the lowest priority, so the UI thread
-  // (and the GL driver's threads) still get the CPU the moment they need it,
-  // and the loop sleeps while nothing changes
+  // every core: the worker runs below the UI's priority (Task, nice 5), so
+  // the UI thread and the GL driver's threads preempt it when a frame is
+  // drawn, and the loop sleeps while nothing changes
   opt.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   bind_.start(d, doc_.mesh, c.rest, opt, {bound_which(), c.version, m == Mode::Harmonic ? opt.grid : 0});
 }

@@ -53,7 +53,7 @@ void App::outside_frame() {
   if (known != ov_.known) ov_.points_dirty = changed_ = true;
   ov_.known = known;
   if (!has || known) return;
-  // After the bind, not beside it: both run at the lowest priority on the
+  // After the bind, not beside it: both run at the workers' priority on the
   // same cores, and the bind is what the user waits for.
   if (bind_.running()) return;
   if (ov_.task.running() && ov_.job_mesh == mesh && ov_.job_which == which && ov_.job_version == version) return;
@@ -63,7 +63,7 @@ void App::outside_frame() {
   auto m = doc_.mesh;
   auto rest = bound_control().rest;
   ov_.task.start([m, rest](Progress& p) {
-    omp_set_num_threads(1);  // at the lowest priority: the UI and a new bind come first
+    omp_set_num_threads(1);  // one core: the UI and a new bind come first
     return outside_rows(*rest, m->V, p);
   });
 }

@@ -15,8 +15,6 @@
 #include <vector>
 
 #ifdef __linux__
-#include <pthread.h>
-#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -135,17 +133,18 @@ class Task {
     std::shared_ptr<State> state;
     std::jthread thread;
   };
-  // The worker (and the OpenMP team it starts, whose threads inherit its
-  // policy) runs only when the UI thread and the GL driver's threads do not
-  // want the CPU (SCHED_IDLE; nice 19 where that is refused). The frame loop
-  // sleeps while nothing changes, so the bind has every core then, and a
-  // frame drawn during it is not slowed by it.
+  // The worker, and the OpenMP team it starts (whose threads inherit its
+  // nice value), runs at nice kWorkerNice: an ordinary thread that a waking
+  // UI or GL driver thread (nice 0) preempts and outweighs three to one on a
+  // shared core (CFS weights 1024 : 335), yet one that still gets a quarter of
+  // a core against each busy process of the user's. SCHED_IDLE kept frames a
+  // few milliseconds shorter but gave the bind no CPU at all while anything
+  // else ran: with two busy loops in the editor's session, armadillo's MVC
+  // bind took 2.6-3.8 s there against 0.24-0.39 s at nice 5.
+  static constexpr int kWorkerNice = 5;
   static void lower_priority() {
 #ifdef __linux__
-    sched_param param{};
-    param.sched_priority = 0;
-    if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) != 0)
-      setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kWorkerNice);
 #endif
   }
   void reap() {

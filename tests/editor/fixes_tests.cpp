@@ -2,11 +2,13 @@
 // when nothing changes, a vector-field edit starts from an FFD pose, the
 // harmonic grid rebinds, a new cage drops the old cage's edits, a session
 // joins the recent files, the "No cage" dialog changes nothing behind it, and
-// no window shows through the file browser.
+// no window shows through the file browser; a bind gets its share of a
+// busy machine.
 // The real binary under Xvfb driven through xdotool (as editor_tests.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -372,6 +375,41 @@ TEST(Fixes, AFinishedBindWakesTheSleepingLoop) {
     ASSERT_GT(bind, 0.3) << "the bind is too short for the loop to fall asleep during it";
     EXPECT_LT(waited, 0.1) << "rebind " << k;
   }
+}
+
+// A bind gets its share of the CPU while other work keeps both cores busy:
+// with two spinning threads beside the editor (in its session, so in its
+// scheduling group), a harmonic rebind takes at most 10 times what it took on
+// the quiet machine. Fair shares make it 4 times at nice 5 against nice 0; a
+// worker that runs only when nothing else wants a core (SCHED_IDLE) took 30
+// times and more.
+TEST(Fixes, ABindUnderLoadGetsItsShare) {
+  const fs::path dir = workdir("load");
+  Editor ed(dir, {"--method", "harmonic", "--grid", "128"});
+  ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
+              "the default scene bound");
+  auto rebind = [&](int k) {
+    std::this_thread::sleep_for(300ms);
+    xdo("key ctrl+b");
+    const json s = ed.wait_for([k](const json& j) { return is_bound(j) && j.value("binds_done", 0) >= k; }, 60s,
+                               "bound again with Ctrl+B");
+    return s.value("bind_seconds", 0.0);
+  };
+  const double quiet = rebind(2);
+  ASSERT_GT(quiet, 0.2) << "the bind is too short to time";
+  std::atomic<bool> stop{false};
+  std::vector<std::jthread> busy;
+  for (int t = 0; t < 2; ++t)
+    busy.emplace_back([&stop] {
+      volatile double x = 1.0;
+      while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+    });
+  const double loaded = rebind(3);
+  stop = true;
+  busy.clear();
+  std::printf("harmonic 128^3 rebind: %.3f s quiet, %.3f s beside two busy threads (%.1fx)\n", quiet, loaded,
+              loaded / quiet);
+  EXPECT_LT(loaded, 10.0 * quiet);
 }
 
 // The shortcuts window (F1) stays under the file browser and does not show
