@@ -216,7 +216,7 @@ int App::run() {
     frame_log_ = std::fopen(options_.frame_log_path.c_str(), "w");
     if (!frame_log_) std::cerr << "warning: cannot write the frame log " << options_.frame_log_path << ".\n";
     else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running wait_ms "
-                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div\n");
+                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div last_bind_s\n");
   }
 
   // the scene: the given files, else the bundled default scene
@@ -423,9 +423,9 @@ void App::frame() {
   ui_.fps = 0.9 * ui_.fps + 0.1 * (interval > 0 ? 1000.0 / interval : 0.0);
   if (frame_log_) {
     const FrameTimes& t = ui_.times;
-    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f %d\n", frame_index_, interval,
-                 work, bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms, t.ui_ms,
-                 t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms, t.scene_div);
+    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f %d %.4f\n", frame_index_,
+                 interval, work, bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms,
+                 t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms, t.scene_div, bind_.seconds());
     std::fflush(frame_log_);
   }
   ++frame_index_;

@@ -20,8 +20,10 @@ std::vector<int> edit_drag(const std::vector<double>& ms) {
 }
 
 TEST(SceneResolution, AnEditDragKeepsTheDivisorItStartedWith) {
-  // starts fast: full resolution to the end, though a frame crosses 20 ms
-  EXPECT_EQ(edit_drag({17, 18, 21.9, 25, 16}), std::vector<int>({1, 1, 1, 1, 1}));
+  // starts fast: full resolution to the end, though frames cross 15 and 20 ms
+  EXPECT_EQ(edit_drag({12, 14.9, 21.9, 25, 16}), std::vector<int>({1, 1, 1, 1, 1}));
+  // a still frame of 17 ms: an edit frame costs more, so half resolution
+  EXPECT_EQ(edit_drag({17, 12}), std::vector<int>({2, 2}));
   // starts slow: half resolution to the end, though frames get fast
   EXPECT_EQ(edit_drag({35, 12, 10, 30}), std::vector<int>({2, 2, 2, 2}));
 }
@@ -31,7 +33,7 @@ TEST(SceneResolution, TheNextDragDecidesAgain) {
   EXPECT_EQ(scene_divisor(true, false, false, true, 30, held), 2);
   EXPECT_EQ(scene_divisor(true, false, false, false, 30, held), 1);  // released: full resolution
   EXPECT_EQ(held, 0);
-  EXPECT_EQ(scene_divisor(true, false, false, true, 15, held), 1);  // a new drag, fast frames
+  EXPECT_EQ(scene_divisor(true, false, false, true, 12, held), 1);  // a new drag, fast frames
 }
 
 TEST(SceneResolution, ViewDragsHalveWhileABindRunsOrWhenSlowAndHardwareNever) {
