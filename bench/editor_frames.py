@@ -10,7 +10,11 @@ instead: it reports the seconds from the click until the automatic cage is
 bound, to set beside the command line's `cage --stats` seconds plus
 `deform --stats` bind_s.
 
-usage: editor_frames.py BIN MESH CAGE METHOD [--grid N] [--display :N] [--make-cage]
+The drag's moves are one xdotool script (one process, as a mouse is);
+--xdotool-per-move starts an xdotool process for each move instead, whose
+start-up takes CPU beside the frames it times.
+
+usage: editor_frames.py BIN MESH CAGE METHOD [--grid N] [--display :N] [--make-cage] [--xdotool-per-move]
 """
 import json, os, subprocess, sys, time, statistics, argparse
 
@@ -20,6 +24,7 @@ ap.add_argument("--grid", type=int, default=0)
 ap.add_argument("--display", default=":97")
 ap.add_argument("--moves", type=int, default=60)
 ap.add_argument("--make-cage", action="store_true")
+ap.add_argument("--xdotool-per-move", action="store_true")
 a = ap.parse_args()
 
 work = f"/tmp/edframes_{os.getpid()}"
@@ -102,10 +107,16 @@ xdo("mousemove", int(gx), int(gy)); time.sleep(0.3)
 first = len(frames())
 xdo("mousedown", 1); time.sleep(0.2)
 t0 = time.time()
-for k in range(a.moves):
-    ang = k * 0.25
-    xdo("mousemove", int(gx + 40 * (1 + (k % 20) / 10.0)), int(gy + 25 * ((k // 20) % 2)))
-    time.sleep(0.02)
+moves = [(int(gx + 40 * (1 + (k % 20) / 10.0)), int(gy + 25 * ((k // 20) % 2))) for k in range(a.moves)]
+if a.xdotool_per_move:
+    for x, y in moves:
+        xdo("mousemove", x, y)
+        time.sleep(0.02)
+else:
+    script = work + "/drag.xdo"
+    with open(script, "w") as f:
+        for x, y in moves: f.write(f"mousemove {x} {y}\nsleep 0.02\n")
+    xdo(script)
 xdo("mouseup", 1)
 time.sleep(0.5)
 fr = frames()[first + 3:]
