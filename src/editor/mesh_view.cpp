@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "editor/colormap.hpp"
+#include "editor/draw_order.hpp"
 #include "editor/renderer.hpp"
 
 namespace cd::editor {
@@ -43,7 +44,7 @@ int MeshView::upload(Renderer& r, const std::shared_ptr<const Mesh>& mesh, const
   if (!mesh) return 0;
   int sent = 0;
   if (uploaded_mesh_ != mesh) {
-    r.set_mesh_topology(mesh->F);
+    r.set_mesh_topology(triangles_in_draw_order(mesh->F, mesh->V));
     ++sent;
     uploaded_mesh_ = mesh;
     uploaded_serial_ = positions_serial_ - 1;  // the positions go again
