@@ -10,7 +10,8 @@ namespace cd::editor {
 // GPU's, or llvmpipe's draw module deduplicating the vertices of an index
 // range) then shades each vertex about once instead of up to six times. Each
 // triangle keeps its vertices in their order (so its orientation); the sort is
-// stable. Nothing may rely on the GPU's triangle index (gl_PrimitiveID).
+// stable. V's entries must be finite (the mesh readers refuse others): a NaN
+// centroid has no place on the curve. Nothing may rely on the GPU's triangle index (gl_PrimitiveID).
 MatrixX3i triangles_in_draw_order(const MatrixX3i& F, const MatrixX3d& V);
 
 }  // namespace cd::editor

@@ -46,6 +46,21 @@ int logged_frames(const fs::path& log) {
   return n;
 }
 
+// The state after the editor's first bind of its scene.
+json wait_for_first_bind(Editor& ed) {
+  return ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
+                     "the default scene bound");
+}
+
+// Presses Ctrl+B (after 300 ms, so the press is not taken for part of the
+// last one) and returns the state once bind number k has ended.
+json rebind_with_ctrl_b(Editor& ed, int k, std::chrono::seconds timeout) {
+  std::this_thread::sleep_for(300ms);
+  xdo("key ctrl+b");
+  return ed.wait_for([k](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= k; }, timeout,
+                     "bound again with Ctrl+B");
+}
+
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return 1e30;
   double d = 0;
@@ -341,15 +356,9 @@ TEST(Fixes, ModalTransformsTyped) {
 TEST(Fixes, RebindReusesTheReplacedBindingsStorage) {
   const fs::path dir = workdir("reuse");
   Editor ed(dir, {"--method", "mvc"});
-  const json s1 = ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
-                              "the default scene bound");
+  const json s1 = wait_for_first_bind(ed);
   EXPECT_EQ(s1.value("weight_matrices_reused", -1), 0);
-  for (int k = 2; k <= 3; ++k) {
-    std::this_thread::sleep_for(300ms);
-    xdo("key ctrl+b");
-    ed.wait_for([k](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= k; }, 120s,
-                "bound again with Ctrl+B");
-  }
+  for (int k = 2; k <= 3; ++k) rebind_with_ctrl_b(ed, k, 120s);
   const json s3 = ed.state();
   EXPECT_EQ(s3.value("binding_method", ""), "mvc");
   EXPECT_GE(s3.value("weight_matrices_reused", 0), 1);
@@ -363,13 +372,9 @@ TEST(Fixes, RebindReusesTheReplacedBindingsStorage) {
 TEST(Fixes, AFinishedBindWakesTheSleepingLoop) {
   const fs::path dir = workdir("wake");
   Editor ed(dir, {"--method", "harmonic", "--grid", "160"});
-  ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
-              "the default scene bound");
+  wait_for_first_bind(ed);
   for (int k = 2; k <= 5; ++k) {
-    std::this_thread::sleep_for(300ms);
-    xdo("key ctrl+b");
-    const json s = ed.wait_for([k](const json& j) { return is_bound(j) && j.value("binds_done", 0) >= k; }, 120s,
-                               "bound again with Ctrl+B");
+    const json s = rebind_with_ctrl_b(ed, k, 120s);
     const double bind = s.value("bind_seconds", 0.0), waited = s.value("bind_waited", 1.0);
     std::printf("rebind %d: %.3f s, taken %.1f ms after it ended\n", k, bind, waited * 1000.0);
     ASSERT_GT(bind, 0.3) << "the bind is too short for the loop to fall asleep during it";
@@ -386,15 +391,8 @@ TEST(Fixes, AFinishedBindWakesTheSleepingLoop) {
 TEST(Fixes, ABindUnderLoadGetsItsShare) {
   const fs::path dir = workdir("load");
   Editor ed(dir, {"--method", "harmonic", "--grid", "128"});
-  ed.wait_for([](const json& s) { return is_bound(s) && s.value("binds_done", 0) >= 1; }, 120s,
-              "the default scene bound");
-  auto rebind = [&](int k) {
-    std::this_thread::sleep_for(300ms);
-    xdo("key ctrl+b");
-    const json s = ed.wait_for([k](const json& j) { return is_bound(j) && j.value("binds_done", 0) >= k; }, 60s,
-                               "bound again with Ctrl+B");
-    return s.value("bind_seconds", 0.0);
-  };
+  wait_for_first_bind(ed);
+  auto rebind = [&](int k) { return rebind_with_ctrl_b(ed, k, 60s).value("bind_seconds", 0.0); };
   const double quiet = rebind(2);
   ASSERT_GT(quiet, 0.2) << "the bind is too short to time";
   std::atomic<bool> stop{false};
