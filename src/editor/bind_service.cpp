@@ -27,10 +27,17 @@ void BindService::start(const Deformer* d, std::shared_ptr<const Mesh> mesh, std
   asked_ = key;
   method_ = d->name();
   error_.clear();
-  task_.start([d, mesh = std::move(mesh), rest = std::move(rest), opt](Progress& p) {
+  task_.cancel();
+  queued_ = [d, mesh = std::move(mesh), rest = std::move(rest), opt](Progress& p) {
     omp_set_num_threads(opt.threads);  // this thread's parallel regions only
     return d->bind(*mesh, *rest, opt, p);
-  });
+  };
+}
+
+void BindService::launch() {
+  if (!queued_) return;
+  task_.start(std::move(queued_));
+  queued_ = nullptr;
 }
 
 std::optional<TaskResult<Binding>> BindService::poll() {

@@ -3,6 +3,7 @@
 // the background job computing the next one. No GL, no ImGui. A running bind
 // leaves the binding in use untouched until poll() installs its result.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,12 +26,21 @@ struct BindKey {
 
 class BindService {
  public:
-  // Cancels the running bind (if any) and starts d->bind(*mesh, *rest, opt) on
-  // the worker with opt.threads OpenMP threads, for key. d, mesh and rest
-  // must not be null; mesh and rest are shared with the worker.
+  // Cancels the running bind (if any) and queues d->bind(*mesh, *rest, opt)
+  // for key, with opt.threads OpenMP threads; launch() starts it on the
+  // worker. d, mesh and rest must not be null; mesh and rest are shared with
+  // the worker. A queued bind counts as running.
   void start(const Deformer* d, std::shared_ptr<const Mesh> mesh, std::shared_ptr<const Control> rest,
              const BindOptions& opt, BindKey key);
-  void cancel() { task_.cancel(); }
+  // Starts the queued bind, if any. The editor calls it once its frame is on
+  // the screen: on a software rasteriser the frame that asked for the bind
+  // (a new mesh's first, with its uploads) would otherwise share the cores
+  // with the bind and slow both.
+  void launch();
+  void cancel() {
+    queued_ = nullptr;
+    task_.cancel();
+  }
   // Once the running bind is done (exactly once per bind): on success its
   // binding becomes the one in use, for the key start() was given, with its
   // time; on failure the error is kept (last_error()). Nullopt meanwhile and
@@ -57,7 +67,7 @@ class BindService {
   const std::string& method() const { return method_; }  // the method last started
   const std::string& last_error() const { return error_; }  // the last bind's failure; empty: none since start
 
-  bool running() const { return task_.running(); }
+  bool running() const { return queued_ || task_.running(); }
   double fraction() const { return task_.fraction(); }
   std::string stage() const { return task_.stage(); }
   double elapsed() const { return task_.elapsed(); }
@@ -65,6 +75,7 @@ class BindService {
 
  private:
   Task<Binding> task_;
+  Task<Binding>::Function queued_;  // started by launch()
   BindKey asked_;  // what the running job was started for
   std::string method_, error_;
   std::shared_ptr<const Binding> binding_;

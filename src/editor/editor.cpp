@@ -195,6 +195,21 @@ int App::run() {
     }
   }
   if (options_.grid > 0) doc_.set_grid(options_.grid);
+  // the scene: the given files, else the bundled default scene. Mesh and
+  // cage files start loading on a worker now, beside the window's and the
+  // GL context's creation; a session opens once the window is there.
+  std::string mesh = options_.mesh_path, cage = options_.cage_path;
+  if (mesh.empty()) {
+    mesh = asset_path("default_mesh.obj");
+    if (cage.empty()) cage = asset_path("default_cage.obj");
+    if (mesh.empty())
+      error("the default scene is missing: there is no default_mesh.obj in " + describe_tried(find_asset_dir()) +
+            "; reinstall cagedeform, or open a mesh with File > Open mesh.");
+  }
+  const bool session = !mesh.empty() && fs::path(mesh).extension() == ".json";
+  is_default_scene_ = options_.mesh_path.empty();
+  if (!mesh.empty() && !session) act("Open", [&] { open_files(mesh, cage); });
+  is_default_scene_ = false;
   std::string err;
   if (!init_window(err)) {
     std::cerr << "error: " << err << "\n";
@@ -219,19 +234,7 @@ int App::run() {
                          "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div last_bind_s\n");
   }
 
-  // the scene: the given files, else the bundled default scene
-  std::string mesh = options_.mesh_path, cage = options_.cage_path;
-  if (mesh.empty()) {
-    mesh = asset_path("default_mesh.obj");
-    if (cage.empty()) cage = asset_path("default_cage.obj");
-    if (mesh.empty())
-      error("the default scene is missing: there is no default_mesh.obj in " + describe_tried(find_asset_dir()) +
-            "; reinstall cagedeform, or open a mesh with File > Open mesh.");
-  }
-  is_default_scene_ = options_.mesh_path.empty();
-  if (!mesh.empty() && fs::path(mesh).extension() == ".json") act("Open", [&] { open_session(mesh, false); });
-  else if (!mesh.empty()) act("Open", [&] { open_files(mesh, cage); });
-  is_default_scene_ = false;
+  if (session) act("Open", [&] { open_session(mesh, false); });
   if (!options_.screenshot_path.empty()) frames_after_ready_ = 0;
 
   last_frame_start_ = glfwGetTime();
@@ -400,6 +403,7 @@ void App::frame() {
   }
   const double t_swap = glfwGetTime();
   glfwSwapBuffers(window_);
+  bind_.launch();  // a bind asked for in this frame starts now that the frame is drawn
   // where this frame's time went (the status bar): the panels and input, the
   // deformation (product and normals), the GPU upload, the scene's draw
   // calls, ImGui's, and the swap (where llvmpipe rasterises)
@@ -471,7 +475,7 @@ void App::render_scene() {
   key.flags = (s.show_mesh ? 1 : 0) | (s.flat ? 2 : 0) | (s.wireframe ? 4 : 0) | (s.use_colors ? 8 : 0) |
               (s.show_control ? 16 : 0) | (s.show_control_faces ? 32 : 0);
   key.uploads = upload_count_;
-  if (renderer_->software() && !ui_.half_res_warmed && s.show_mesh) {
+  if (renderer_->software() && !ui_.half_res_warmed) {
     // Draw and stretch one half-resolution frame with the first scene, so
     // llvmpipe compiles that path now (about 60 ms) rather than in the first
     // frame of an orbit during a bind; the full frame below overwrites it.

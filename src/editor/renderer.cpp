@@ -301,9 +301,32 @@ void Renderer::draw_lines(const glm::mat4& vp, GLuint vao, GLsizei count, const 
   glDisable(GL_BLEND);
 }
 
+void Renderer::warm_up(const glm::mat4& vp, const glm::mat4& view, int full_w, int full_h, int w, int h,
+                       const DrawSettings& s) {
+  warmed_ = true;
+  if (mesh_index_count_ > 0 || mesh_vertices_ > 0 || ctl_points_ > 0) return;
+  MatrixX3f P(3, 3), N(3, 3);
+  P << 0, 0, 0, 1e-3f, 0, 0, 0, 1e-3f, 0;
+  N.setZero();
+  N.col(2).setOnes();
+  MatrixX3i F(1, 3);
+  F << 0, 1, 2;
+  set_mesh_topology(F);
+  set_mesh_positions(P, N);
+  set_control_topology({{0, 1}, {1, 2}, {2, 0}}, F);
+  set_control_positions(P);
+  set_control_colors(std::vector<float>(12, 1.0f));
+  DrawSettings all = s;
+  all.show_mesh = all.show_control = all.show_control_faces = true;
+  draw(vp, view, full_w, full_h, w, h, all);
+  clear_mesh();
+  clear_control();
+}
+
 void Renderer::draw(const glm::mat4& vp, const glm::mat4& view, int full_w, int full_h, int w, int h,
                     const DrawSettings& s) {
   if (!ready_ || w <= 0 || h <= 0) return;
+  if (!warmed_) warm_up(vp, view, full_w, full_h, w, h, s);
   ensure_target(full_w, full_h);
   w = std::min(w, full_w);
   h = std::min(h, full_h);

@@ -101,6 +101,15 @@ class Renderer {
   GLsizei ov_count_ = 0;
   GLuint so_vao_ = 0, so_pos_ = 0, so_col_ = 0;
   GLsizei so_count_ = 0;
+  // Draws a placeholder triangle through each path the first scene takes
+  // (the shaded mesh, the control's faces, edges and points), once, in the
+  // first draw, if nothing is loaded yet, so that llvmpipe compiles those
+  // shader variants while the files load on a worker rather than in the frame
+  // that shows them, beside the first bind. The draw that follows paints over
+  // it: it clears depth and covers the target with the background.
+  void warm_up(const glm::mat4& vp, const glm::mat4& view, int full_w, int full_h, int w, int h,
+               const DrawSettings& settings);
+  bool warmed_ = false;
   // Lines of vao (count vertices) in color; hidden parts at hidden_alpha (< 0: drawn as the rest).
   void draw_lines(const glm::mat4& vp, GLuint vao, GLsizei count, const glm::vec4& color, float hidden_alpha);
   // offscreen scene target
