@@ -103,6 +103,7 @@ class App {
   // GLFW callbacks forward here.
   void on_key(int key, int action, int mods);
   void on_drop(int count, const char** paths);
+  void on_refresh() { presented_look_ = 0; }  // the window's contents were lost: draw the next frame
   bool pressed_this_frame(int key) const;
   void defer_release(int key, int scancode, int mods);
 
@@ -132,7 +133,24 @@ class App {
   void handle_shortcuts();
   void update_deformation();
   void upload();
-  void render_scene();
+  // The scene as this frame would draw it: where in the framebuffer, with
+  // which matrices and settings, at which resolution, and its key.
+  struct SceneKey {
+    std::array<float, 16> vp{};
+    std::array<int, 2> rect{};
+    int flags = -1;
+    std::uint64_t uploads = 0;
+    bool operator==(const SceneKey&) const = default;
+  };
+  struct ScenePlan {
+    int x = 0, y = 0, w = 1, h = 1;  // the viewport in framebuffer pixels
+    int divisor = 1, rw = 1, rh = 1;  // the resolution drawn: w, h divided (scene_resolution.hpp)
+    glm::mat4 VP{1.0f}, V{1.0f};
+    DrawSettings settings;
+    SceneKey key;
+  };
+  ScenePlan plan_scene();  // picks the drag's divisor (ui_.edit_div), so once a frame
+  void render_scene(const ScenePlan& plan);
   // The state snapshot: what the editor holds and where things are on
   // screen; the deformed mesh (world positions) only when with_mesh.
   nlohmann::json state_json(bool with_mesh) const;
@@ -282,15 +300,8 @@ class App {
   DeformStep deform_;  // when the deformed mesh is computed again (update_deformation)
   DeformKey deform_key() const;  // what it depends on now
 
-  // what the offscreen scene was last drawn with
-  struct SceneKey {
-    std::array<float, 16> vp{};
-    std::array<int, 2> rect{};
-    int flags = -1;
-    std::uint64_t uploads = 0;
-    bool operator==(const SceneKey&) const = default;
-  };
-  SceneKey last_scene_key_;
+  SceneKey last_scene_key_;  // what the offscreen scene was last drawn with
+  std::uint64_t presented_look_ = 0;  // frame_look() of the panels last swapped to the screen
   std::uint64_t upload_count_ = 0;  // bumps whenever a GPU buffer changes
 
   // screenshot mode and frame log

@@ -23,6 +23,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/resources.hpp"
 #include "editor/app.hpp"
+#include "editor/frame_look.hpp"
 #include "editor/gl.hpp"
 #include "editor/scene_resolution.hpp"
 
@@ -46,6 +47,9 @@ void key_callback(GLFWwindow* w, int key, int scancode, int action, int mods) {
 }
 void drop_callback(GLFWwindow* w, int count, const char** paths) {
   if (App* a = app_of(w)) a->on_drop(count, paths);
+}
+void refresh_callback(GLFWwindow* w) {
+  if (App* a = app_of(w)) a->on_refresh();
 }
 void glfw_error(int code, const char* text) { std::cerr << "GLFW error " << code << ": " << text << "\n"; }
 
@@ -178,6 +182,7 @@ void App::init_imgui() {
   ImGui_ImplOpenGL3_Init("#version 330 core");
   glfwSetKeyCallback(window_, key_callback);
   glfwSetDropCallback(window_, drop_callback);
+  glfwSetWindowRefreshCallback(window_, refresh_callback);
 }
 
 int App::run() {
@@ -231,7 +236,7 @@ int App::run() {
     frame_log_ = std::fopen(options_.frame_log_path.c_str(), "w");
     if (!frame_log_) std::cerr << "warning: cannot write the frame log " << options_.frame_log_path << ".\n";
     else std::fprintf(frame_log_, "# frame interval_ms work_ms bind_running load_running cancelled_binds_still_running wait_ms "
-                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div last_bind_s\n");
+                         "ui_ms deform_ms upload_ms scene_ms imgui_ms swap_ms scene_div last_bind_s presented binds_done\n");
   }
 
   if (session) act("Open", [&] { open_session(mesh, false); });
@@ -335,6 +340,7 @@ void App::frame() {
   handle_shortcuts();
   handle_viewport_input();
   const double t_deform = glfwGetTime();
+  const std::uint64_t deforms_before = deform_.count();
   update_deformation();
   const double t_after_deform = glfwGetTime();
 
@@ -362,14 +368,25 @@ void App::frame() {
   const double t_upload = glfwGetTime();
   upload();
   const double t_scene = glfwGetTime();
-  int fbw = 0, fbh = 0;
-  glfwGetFramebufferSize(window_, &fbw, &fbh);
-  glViewport(0, 0, fbw, fbh);
-  glClearColor(0.10f, 0.105f, 0.115f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  render_scene();
+  // A frame that would show exactly what is on the screen (the same scene
+  // and the same panels) is neither drawn nor swapped: on llvmpipe each
+  // costs both cores for several milliseconds, and ImGui's settling frames
+  // and a task's progress frames often change nothing.
+  const ScenePlan plan = plan_scene();
+  const std::uint64_t look = frame_look(ImGui::GetDrawData());
+  const bool scene_changed = !(plan.key == last_scene_key_);
+  const bool present = frames_after_ready_ >= 0 || !pending_capture_.empty() || scene_changed ||
+                       look != presented_look_ || (renderer_->software() && !ui_.half_res_warmed);
+  if (present) {
+    int fbw = 0, fbh = 0;
+    glfwGetFramebufferSize(window_, &fbw, &fbh);
+    glViewport(0, 0, fbw, fbh);
+    glClearColor(0.10f, 0.105f, 0.115f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    render_scene(plan);
+  }
   const double t_imgui = glfwGetTime();
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (present) ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   const double t_rest = glfwGetTime();
 
   // screenshot mode: once the scene is loaded and bound, a few frames for the
@@ -402,13 +419,16 @@ void App::frame() {
     write_state_file();
   }
   const double t_swap = glfwGetTime();
-  glfwSwapBuffers(window_);
+  if (present) {
+    glfwSwapBuffers(window_);
+    presented_look_ = look;
+  }
   bind_.launch();  // a bind asked for in this frame starts now that the frame is drawn
   // where this frame's time went (the status bar): the panels and input, the
   // deformation (product and normals), the GPU upload, the scene's draw
   // calls, ImGui's, and the swap (where llvmpipe rasterises)
+  FrameTimes ft;
   {
-    FrameTimes& ft = ui_.times;
     const double t_end = glfwGetTime();
     ft.ui_ms = ((t_deform - t_ui) + (t_upload - t_after_deform)) * 1000.0;
     ft.upload_ms = (t_scene - t_upload) * 1000.0;
@@ -416,20 +436,26 @@ void App::frame() {
     ft.imgui_ms = (t_rest - t_imgui) * 1000.0;
     ft.swap_ms = (t_end - t_swap) * 1000.0;
     ft.deform_ms = (t_after_deform - t_deform) * 1000.0;
+    ft.scene_div = plan.divisor;
   }
   // something changed without input (a result landed, a message came): one
   // more frame, so ImGui's layout settles before the loop sleeps
   if (upload_count_ != uploads_before || stale_before || std::exchange(changed_, false))
     redraw_frames_ = std::max(redraw_frames_, 1);
   const double work = (glfwGetTime() - t_start) * 1000.0;
-  ui_.work_ms = 0.9 * ui_.work_ms + 0.1 * work;
-  ui_.frame_ms = interval;
-  ui_.fps = 0.9 * ui_.fps + 0.1 * (interval > 0 ? 1000.0 / interval : 0.0);
+  // the status bar's figures come from frames that did more than refresh the
+  // panels, so that refreshing them changes nothing and the next such frame
+  // need not be drawn
+  if (deform_.count() != deforms_before || upload_count_ != uploads_before || scene_changed) {
+    ui_.times = ft;
+    ui_.work_ms = 0.9 * ui_.work_ms + 0.1 * work;
+  }
   if (frame_log_) {
-    const FrameTimes& t = ui_.times;
-    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f %d %.4f\n", frame_index_,
+    const FrameTimes& t = ft;
+    std::fprintf(frame_log_, "%ld %.3f %.3f %d %d %d %.3f %.2f %.2f %.2f %.2f %.2f %.2f %d %.4f %d %d\n", frame_index_,
                  interval, work, bind_.running() ? 1 : 0, loader_.running() ? 1 : 0, bind_.retiring(), wait_ms,
-                 t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms, t.scene_div, bind_.seconds());
+                 t.ui_ms, t.deform_ms, t.upload_ms, t.scene_ms, t.imgui_ms, t.swap_ms, t.scene_div, bind_.seconds(),
+                 present ? 1 : 0, bind_.completed());
     std::fflush(frame_log_);
   }
   ++frame_index_;
@@ -439,18 +465,22 @@ void App::frame() {
     std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / 60.0 - spent));
 }
 
-void App::render_scene() {
+App::ScenePlan App::plan_scene() {
+  ScenePlan p;
   const Viewport& vp = ui_.viewport;
   int ww = 1, wh = 1, fbw = 1, fbh = 1;
   glfwGetWindowSize(window_, &ww, &wh);
   glfwGetFramebufferSize(window_, &fbw, &fbh);
   const float sx = float(fbw) / std::max(ww, 1), sy = float(fbh) / std::max(wh, 1);
-  const int x = int(vp.x * sx), y = int(fbh - (vp.y + vp.h) * sy), w = int(vp.w * sx), h = int(vp.h * sy);
+  p.x = int(vp.x * sx);
+  p.y = int(fbh - (vp.y + vp.h) * sy);
+  p.w = int(vp.w * sx);
+  p.h = int(vp.h * sy);
   // GPU positions are relative to the render origin O: the matrices are
   // view * translate(O), formed in double and rounded once
-  const glm::mat4 VP(camera_.view_projection(vp) * scene_.origin.shift());
-  const glm::mat4 V(camera_.view() * scene_.origin.shift());
-  DrawSettings s;
+  p.VP = glm::mat4(camera_.view_projection(vp) * scene_.origin.shift());
+  p.V = glm::mat4(camera_.view() * scene_.origin.shift());
+  DrawSettings& s = p.settings;
   s.show_mesh = ui_.show_mesh && doc_.mesh != nullptr && !ls_shown();  // the level set replaces it
   s.flat = ui_.flat;
   s.wireframe = ui_.wireframe;
@@ -465,33 +495,39 @@ void App::render_scene() {
   const bool editing = ui_.drag == UiState::Drag::Gizmo || modal_.active();
   const int div = scene_divisor(renderer_->software(), navigating, bind_.running(), editing, full_scene_ms_,
                                 ui_.edit_div);
-  ui_.times.scene_div = div;
-  const int rw = std::max(1, w / div), rh = std::max(1, h / div);
+  p.divisor = div;
+  p.rw = std::max(1, p.w / div);
+  p.rh = std::max(1, p.h / div);
   s.point_size /= float(div);
-  // redraw the scene only when something it shows changed
-  SceneKey key;
-  std::copy(&VP[0][0], &VP[0][0] + 16, key.vp.begin());
-  key.rect = {rw, rh};
+  // the scene is drawn again only when something it shows changed
+  SceneKey& key = p.key;
+  std::copy(&p.VP[0][0], &p.VP[0][0] + 16, key.vp.begin());
+  key.rect = {p.rw, p.rh};
   key.flags = (s.show_mesh ? 1 : 0) | (s.flat ? 2 : 0) | (s.wireframe ? 4 : 0) | (s.use_colors ? 8 : 0) |
               (s.show_control ? 16 : 0) | (s.show_control_faces ? 32 : 0);
   key.uploads = upload_count_;
+  return p;
+}
+
+void App::render_scene(const ScenePlan& p) {
+  const DrawSettings& s = p.settings;
   if (renderer_->software() && !ui_.half_res_warmed) {
     // Draw and stretch one half-resolution frame with the first scene, so
     // llvmpipe compiles that path now (about 60 ms) rather than in the first
     // frame of an orbit during a bind; the full frame below overwrites it.
     ui_.half_res_warmed = true;
-    renderer_->draw(VP, V, w, h, std::max(1, w / 2), std::max(1, h / 2), s);
-    renderer_->present(x, y, w, h);
+    renderer_->draw(p.VP, p.V, p.w, p.h, std::max(1, p.w / 2), std::max(1, p.h / 2), s);
+    renderer_->present(p.x, p.y, p.w, p.h);
     last_scene_key_ = SceneKey{};
   }
   const double t0 = glfwGetTime();
-  const bool redraw = !(key == last_scene_key_);
+  const bool redraw = !(p.key == last_scene_key_);
   if (redraw) {
-    renderer_->draw(VP, V, w, h, rw, rh, s);
-    last_scene_key_ = key;
+    renderer_->draw(p.VP, p.V, p.w, p.h, p.rw, p.rh, s);
+    last_scene_key_ = p.key;
   }
-  renderer_->present(x, y, w, h);  // llvmpipe rasterises here, when it reads the scene back
-  if (redraw && div == 1) full_scene_ms_ = (glfwGetTime() - t0) * 1000.0;
+  renderer_->present(p.x, p.y, p.w, p.h);  // llvmpipe rasterises here, when it reads the scene back
+  if (redraw && p.divisor == 1) full_scene_ms_ = (glfwGetTime() - t0) * 1000.0;
 }
 
 }  // namespace cd::editor

@@ -67,9 +67,12 @@ struct UiState {
   bool half_res_warmed = false;      // the software half-resolution path has run once
   int edit_div = 0;                  // an edit drag's scene divisor, held to its end (0: none)
 
-  // measurements for the status bar
-  double fps = 0.0, frame_ms = 0.0, work_ms = 0.0, deform_ms = 0.0, normals_ms = 0.0;
-  FrameTimes times;  // the last frame that ran
+  // measurements for the status bar: the last deformation, and the last
+  // frame that deformed, uploaded or drew the scene, with the running mean of
+  // those frames' work (a frame that only refreshes the panels changes none)
+  double deform_ms = 0.0, normals_ms = 0.0;
+  FrameTimes times;
+  double work_ms = 0.0;
   float panel_width = 330.0f;
   Viewport viewport;
   float ui_scale = 1.0f;

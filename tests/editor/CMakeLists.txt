@@ -25,8 +25,9 @@ if(CAGEDEFORM_HAVE_LEVELSET)
 endif()
 gtest_discover_tests(editor_levelset_tests TEST_PREFIX editor. DISCOVERY_TIMEOUT 60)
 
-# The popups as free functions, drawn by a Dear ImGui context with no window and no GL.
-add_executable(editor_panel_tests panel_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/popups.cpp
+# The popups as free functions, and the frames' fingerprint, drawn by a Dear ImGui context with no window and no GL.
+add_executable(editor_panel_tests panel_tests.cpp frame_look_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/frame_look.cpp
+  ${CMAKE_SOURCE_DIR}/src/editor/popups.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/panels.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/selection_panel.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/levels_panel.cpp ${CMAKE_SOURCE_DIR}/src/editor/vf_panel.cpp)
@@ -75,7 +76,7 @@ endforeach()
 foreach(name IdleSleeps VectorFieldOnFfdPose HarmonicGridRebinds NewCageDropsOldEdits SessionInRecentFiles
              NoCageDialogChangesNothing NumpadViews ModalTransformsTyped
              RebindReusesTheReplacedBindingsStorage AFinishedBindWakesTheSleepingLoop ShortcutsStayUnderTheFileBrowser
-             ABindUnderLoadGetsItsShare)
+             ABindUnderLoadGetsItsShare FramesThatChangeNothingAreNotDrawn)
   add_test(NAME editor.fixes.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Fixes.${name})

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -347,6 +348,49 @@ TEST(Fixes, ModalTransformsTyped) {
   const json s4 = ed.state();
   EXPECT_EQ(vec(s4["control"]["points"]), P);
   EXPECT_EQ(s4.value("undo_steps", 0), 2);
+}
+
+// A frame that would show what the screen shows already is neither drawn nor
+// swapped: mouse moves over an empty corner of the viewport make the loop run
+// its settling frames (0.3 s after each input), and at most a few of them are
+// drawn (the frame log's `presented`; all of them were before). The window's
+// pixels, read from the X server, are the same before and after.
+TEST(Fixes, FramesThatChangeNothingAreNotDrawn) {
+  const fs::path dir = workdir("unchanged");
+  const fs::path log = dir / "frames.txt";
+  Editor ed(dir, {"--frame-log", log.string()});
+  const json s0 = settled_default_scene(ed);
+  const std::vector<double> vp = vec(s0["viewport"]);
+  const int x = int(vp[0]) + 30, y = int(vp[1]) + int(vp[3]) - 30;  // the bottom-left corner: background
+  move_to(x, y);
+  std::this_thread::sleep_for(5s);  // the loading message expires, the outside count has landed
+  const std::vector<unsigned char> before = grab_screen(0, 0, 1240, 760);
+  ASSERT_FALSE(before.empty());
+  const int n0 = logged_frames(log);
+  for (int k = 1; k <= 10; ++k) {
+    xdo("mousemove " + std::to_string(x + 2 * (k % 3)) + " " + std::to_string(y - 2 * (k % 2)));
+    std::this_thread::sleep_for(40ms);
+  }
+  move_to(x, y);
+  std::this_thread::sleep_for(600ms);
+  int frames = 0, presented = 0;
+  {
+    std::ifstream in(log);
+    std::string line;
+    for (int n = 0; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      if (n++ < n0) continue;
+      std::istringstream f(line);
+      std::vector<std::string> col{std::istream_iterator<std::string>(f), {}};
+      ASSERT_GE(col.size(), 16u) << line;
+      ++frames;
+      presented += col[15] == "1";
+    }
+  }
+  std::printf("%d frames after the mouse moves, %d of them drawn\n", frames, presented);
+  EXPECT_GE(frames, 10) << "the moves are input: the loop runs its frames";
+  EXPECT_LE(presented, 3);
+  EXPECT_TRUE(grab_screen(0, 0, 1240, 760) == before) << "the screen changed";
 }
 
 // A rebind of the same mesh and cage writes into the weight matrix of the
