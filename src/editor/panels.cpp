@@ -188,7 +188,7 @@ void draw_bind_section(const Document& doc, UiState& ui, const BindService& bind
     ImGui::SameLine();
     ImGui::Checkbox("auto-bind", &ui.auto_bind);
     help_marker("Bind again whenever the method, its parameters or the cage change.");
-    if (bind.running()) {
+    if (bind.running() && bind.elapsed() >= kBindProgressDelay) {
       // the stage on its own wrapped line: a centred bar label loses both ends
       const std::string st = bind.stage();
       ImGui::TextWrapped("%s", st.empty() ? bind.method().c_str() : st.c_str());

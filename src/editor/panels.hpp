@@ -69,10 +69,16 @@ struct BindFacts {
   double now = 0.0;             // seconds, for the sweeping bar
 };
 
+// How long a bind runs before its progress shows, in seconds: a shorter one
+// (most rebinds of a mesh of tens of thousands of vertices) would only flash
+// the bar, and on a software rasteriser each frame drawn takes the cores the
+// bind runs on.
+inline constexpr double kBindProgressDelay = 0.2;
+
 // The bind section of the side panel (not in the vector-field mode): Bind,
-// auto-bind, then the running bind's stage, progress and Cancel, or the
-// binding in use with its notes, or why there is none; and the files being
-// read, if any.
+// auto-bind, then the running bind's stage, progress and Cancel once it has
+// run kBindProgressDelay, or the binding in use with its notes, or why there
+// is none; and the files being read, if any.
 void draw_bind_section(const Document& doc, UiState& ui, const BindService& bind, const BindFacts& facts,
                        const std::function<void()>& bind_now, const std::function<void()>& cancel);
 

@@ -76,7 +76,8 @@ endforeach()
 foreach(name IdleSleeps VectorFieldOnFfdPose HarmonicGridRebinds NewCageDropsOldEdits SessionInRecentFiles
              NoCageDialogChangesNothing NumpadViews ModalTransformsTyped
              RebindReusesTheReplacedBindingsStorage AFinishedBindWakesTheSleepingLoop ShortcutsStayUnderTheFileBrowser
-             ABindUnderLoadGetsItsShare FramesThatChangeNothingAreNotDrawn)
+             ABindUnderLoadGetsItsShare FramesThatChangeNothingAreNotDrawn
+             AQuickRebindFlashesNoProgressBar)
   add_test(NAME editor.fixes.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Fixes.${name})

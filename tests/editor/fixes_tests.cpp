@@ -393,6 +393,45 @@ TEST(Fixes, FramesThatChangeNothingAreNotDrawn) {
   EXPECT_TRUE(grab_screen(0, 0, 1240, 760) == before) << "the screen changed";
 }
 
+// A rebind shorter than the progress bar's delay (0.2 s: harmonic on a 96^3
+// grid, the default scene) draws no frame while it runs: the panels would only flash its bar,
+// and each frame drawn takes the cores the bind runs on. The frames the loop
+// runs meanwhile (the key's) are all left undrawn (`presented` 0 in the frame
+// log); with the bar shown at once, one of them was drawn. A longer bind
+// still shows its bar (Editor.Responsiveness, and the progress-label tests).
+TEST(Fixes, AQuickRebindFlashesNoProgressBar) {
+  const fs::path dir = workdir("quick");
+  const fs::path log = dir / "frames.txt";
+  Editor ed(dir, {"--method", "harmonic", "--grid", "64", "--frame-log", log.string()});
+  wait_for_first_bind(ed);
+  std::this_thread::sleep_for(2s);  // the outside count after the first bind, the settling frames
+  int tested = 0;
+  for (int k = 2; k <= 5; ++k) {
+    const int n0 = logged_frames(log);
+    const json s = rebind_with_ctrl_b(ed, k, 60s);
+    std::this_thread::sleep_for(300ms);
+    std::ifstream in(log);
+    std::string line;
+    int during = 0, drawn = 0;
+    for (int n = 0; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      if (n++ < n0) continue;
+      std::istringstream f(line);
+      std::vector<std::string> col{std::istream_iterator<std::string>(f), {}};
+      ASSERT_GE(col.size(), 17u) << line;
+      if (col[3] != "1") continue;  // bind_running
+      ++during;
+      drawn += col[15] == "1";
+    }
+    const double seconds = s.value("bind_seconds", 1.0);
+    std::printf("rebind %d: %.3f s, %d frames ran during it, %d drawn\n", k, seconds, during, drawn);
+    if (seconds >= 0.18 || during == 0) continue;  // the bar was due (a loaded machine), or no frame ran
+    ++tested;
+    EXPECT_EQ(drawn, 0) << "rebind " << k;
+  }
+  if (tested == 0) GTEST_SKIP() << "no rebind was both under 0.18 s and long enough for a frame to run";
+}
+
 // A rebind of the same mesh and cage writes into the weight matrix of the
 // binding it replaced two binds ago (the one just replaced is still drawn
 // while the next bind runs), not into freshly faulted memory: Ctrl+B three
