@@ -32,7 +32,15 @@ void App::handle_shortcuts() {
   // a modal dialog (no cage, error, replace?) takes every key: nothing
   // changes behind it
   if (ImGui::GetTopMostPopupModal() != nullptr) return;
+  // Escape closes an open menu, combo or context popup, and only that (ImGui's
+  // keyboard navigation, which would, is off: the letters and arrows are the
+  // viewport's shortcuts)
+  const bool popup_open = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId);
   for (const KeyEvent& k : keys) {
+    if (popup_open && k.key == GLFW_KEY_ESCAPE) {
+      ImGui::ClosePopupToLevel(0, true);
+      continue;
+    }
     if (!io.WantTextInput && modal_key(k)) continue;  // G/R/S running: axis locks, typed values
     if (workflow_shortcut(k)) continue;  // sessions, timeline, soft selection
     if (levels_shortcut(k)) continue;    // Page Up / Page Down: the cage level

@@ -54,7 +54,7 @@ target_compile_definitions(editor_tests PRIVATE
 add_dependencies(editor_tests cagedeform)
 
 # One X server per test (xvfb-run -a picks a free display).
-foreach(name Screenshot EndToEnd Responsiveness BadFile)
+foreach(name Screenshot EndToEnd Responsiveness BadFile EscapeClosesTheMenu)
   add_test(NAME editor.${name}
     COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24"
             $<TARGET_FILE:editor_tests> --gtest_filter=Editor.${name})

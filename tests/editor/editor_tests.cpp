@@ -295,6 +295,28 @@ TEST(Editor, Responsiveness) {
   EXPECT_LT(worst, 50.0) << "frame " << worst_frame;
 }
 
+// Escape closes an open menu, as in Blender: click File, and the menu's
+// window is drawn (the state file's windows); Escape, and it is gone, with
+// nothing else changed (the selection and the pose stay).
+TEST(Editor, EscapeClosesTheMenu) {
+  const fs::path dir = make_workdir("escape_menu");
+  Editor ed(dir, {});
+  const json s0 = settled_default_scene(ed);
+  auto menu_open = [](const json& s) {
+    for (const auto& w : s["windows"])
+      if (w.get<std::string>().rfind("##Menu_", 0) == 0) return true;
+    return false;
+  };
+  ASSERT_FALSE(menu_open(s0));
+  move_to(23, 11);  // "File" in the menu bar (the window is at the screen's corner)
+  xdo("click 1");
+  ed.wait_for(menu_open, 5s, "the File menu open");
+  xdo("key Escape");
+  const json s1 = ed.wait_for([&](const json& s) { return !menu_open(s); }, 5s, "the File menu closed by Escape");
+  EXPECT_EQ(s1["control"]["points"], s0["control"]["points"]);
+  EXPECT_EQ(s1["control"]["selected"], s0["control"]["selected"]);
+}
+
 // Bad input: the in-app message is the sentence the command line prints; the
 // editor stays alive and keeps the user's edit.
 TEST(Editor, BadFile) {
