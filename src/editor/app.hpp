@@ -41,6 +41,7 @@
 #include "editor/levels.hpp"
 #include "editor/local_cages.hpp"
 #include "editor/outside_view.hpp"
+#include "editor/pivot.hpp"
 #include "editor/render_origin.hpp"
 #include "editor/renderer.hpp"
 #include "editor/scene_load.hpp"
@@ -205,11 +206,7 @@ class App {
     return w == Which::Parent ? doc_.parent : w == Which::Cage ? doc_.cage : doc_.lattice;
   }
   bool has_editable_control() const;
-  glm::dvec3 selection_centre() const;  // the selected points' mean
   // the gizmo's orientation and pivot (gizmo_options.cpp)
-  glm::dmat3 gizmo_frame() const;  // world axes, or (local axes on) selection_frame()
-  glm::dmat3 selection_frame() const;  // the selection's axes: z its mean area-weighted normal (else world)
-  glm::dvec3 pivot_point() const;  // what rotate and scale turn about
   bool gizmo_shortcut(const KeyEvent& k);  // L: local/world axes; period: the next pivot
   bool place_cursor(glm::dvec2 mouse);     // the 3D cursor where the mouse ray hits the mesh
   void draw_cursor();

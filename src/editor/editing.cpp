@@ -38,18 +38,6 @@ const ControlState& App::active() const {
 
 bool App::has_editable_control() const { return doc_.mode != Mode::VectorField && active().valid(); }
 
-glm::dvec3 App::selection_centre() const {
-  const ControlState& c = active();
-  glm::dvec3 s(0.0);
-  int n = 0;
-  for (int i = 0; i < c.size(); ++i)
-    if (c.selected[i]) {
-      s += glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2));
-      ++n;
-    }
-  return n ? s / double(n) : s;
-}
-
 void App::selection_changed() {
   changed_ = true;
 }

@@ -1,7 +1,7 @@
 // The gizmo's orientation (world or local axes) and pivot (median point,
 // bounding-box centre or the 3D cursor), as Blender has them: their keys (L,
 // period; the panel's toggles are in selection_panel.cpp), the 3D cursor (Shift+right click on the
-// mesh) and the frame and centre the gizmo and the modal transforms use.
+// mesh); the frame and centre they give are in pivot.hpp.
 #include <imgui.h>
 
 #include <Eigen/Geometry>
@@ -13,50 +13,6 @@
 #include "editor/app.hpp"
 
 namespace cd::editor {
-
-glm::dmat3 App::gizmo_frame() const { return ui_.local_axes ? selection_frame() : glm::dmat3(1.0); }
-
-glm::dmat3 App::selection_frame() const {
-  if (!has_editable_control()) return glm::dmat3(1.0);
-  const ControlState& c = active();
-  if (c.rest->is_lattice() || c.rest->num_faces() == 0) return glm::dmat3(1.0);
-  // the sum of the area-weighted normals of the faces around the selected
-  // vertices (posed): the z axis; x: the world axis least along it, made orthogonal
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  const MatrixX3i& F = c.rest->faces;
-  for (int f = 0; f < F.rows(); ++f) {
-    if (!c.selected[F(f, 0)] && !c.selected[F(f, 1)] && !c.selected[F(f, 2)]) continue;
-    const Eigen::Vector3d a = c.posed.row(F(f, 0)).transpose(), b = c.posed.row(F(f, 1)).transpose(),
-                          d = c.posed.row(F(f, 2)).transpose();
-    const Eigen::Vector3d fn = (b - a).cross(d - a);
-    for (int k = 0; k < 3; ++k)
-      if (c.selected[F(f, k)]) n += fn;
-  }
-  if (n.norm() < 1e-12 * std::max(1.0, c.posed.cwiseAbs().maxCoeff())) return glm::dmat3(1.0);
-  n.normalize();
-  int least = 0;
-  n.cwiseAbs().minCoeff(&least);
-  Eigen::Vector3d x = Eigen::Vector3d::Unit(least);
-  x = (x - x.dot(n) * n).normalized();
-  const Eigen::Vector3d y = n.cross(x);
-  return glm::dmat3(glm::dvec3(x.x(), x.y(), x.z()), glm::dvec3(y.x(), y.y(), y.z()), glm::dvec3(n.x(), n.y(), n.z()));
-}
-
-glm::dvec3 App::pivot_point() const {
-  if (ui_.pivot == 2 && ui_.cursor_set) return ui_.cursor;
-  if (ui_.pivot != 1 || !has_editable_control()) return selection_centre();
-  const ControlState& c = active();
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  bool any = false;
-  for (int i = 0; i < c.size(); ++i)
-    if (c.selected[i]) {
-      const glm::dvec3 p(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2));
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-      any = true;
-    }
-  return any ? 0.5 * (lo + hi) : selection_centre();
-}
 
 bool App::gizmo_shortcut(const KeyEvent& k) {
   if (k.mods != 0 || ImGui::GetIO().WantCaptureKeyboard || ui_.drag != UiState::Drag::None) return false;

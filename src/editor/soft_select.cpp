@@ -72,7 +72,7 @@ void App::draw_falloff() {
   if (sel.size() <= 12)
     for (int i : sel) ring(glm::dvec3(c.posed(i, 0), c.posed(i, 1), c.posed(i, 2)));
   else
-    ring(selection_centre());
+    ring(selection_centre(active()));
   // the points that follow partially, tinted from blue (little) to orange (much)
   const float s = ui_.ui_scale;
   for (int i = 0; i < c.size(); ++i) {

@@ -125,7 +125,7 @@ void App::draw_side_panel() {
   if (has_editable_control()) {
     SelectionFacts f;
     f.lattice = doc_.mode == Mode::Ffd;
-    f.centre = selection_centre();
+    f.centre = selection_centre(active());
     f.scene_radius = camera_.scene_radius;
     f.undo = history_.undo_size();
     f.redo = history_.redo_size();
@@ -139,7 +139,7 @@ void App::draw_side_panel() {
     a.move_done = [this] { commit_pose_edit("Move"); };
     a.rotate_scale = [this](const GizmoTransform& T) {
       begin_pose_edit();
-      apply_transform(pose_edit_.before(), T, pivot_point());
+      apply_transform(pose_edit_.before(), T, pivot_point(active(), ui_.pivot, ui_.placed_cursor()));
       commit_pose_edit("Rotate/scale");
     };
     draw_selection_section(active(), ui_, gizmo_.mode, f, a);

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct UiState {
   int pivot = 0;            // an index into kPivotNames
   glm::dvec3 cursor{0.0};   // the 3D cursor (Shift+right click on the mesh)
   bool cursor_set = false;
+  std::optional<glm::dvec3> placed_cursor() const { return cursor_set ? std::optional<glm::dvec3>(cursor) : std::nullopt; }
   float rotate_deg[3] = {0, 0, 0};
   float scale[3] = {1, 1, 1};
 

@@ -3,11 +3,13 @@
 # starts the editor, watches its --state-file snapshots and its output files.
 
 # The editor's model without GL (history, document, when to deform, which control buffers to send,
-# the scene loader, the scene resolution, the pose edit, the triangles' draw order, the bind service):
+# the scene loader, the scene resolution, the pose edit, the triangles' draw order, the bind service,
+# the gizmo's pivot and axes):
 # plain unit tests; no GL is linked.
 add_executable(editor_model_tests history_tests.cpp document_tests.cpp deform_step_tests.cpp
   control_uploads_tests.cpp scene_resolution_tests.cpp scene_load_tests.cpp pose_edit_tests.cpp task_tests.cpp
-  draw_order_tests.cpp bind_service_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/draw_order.cpp
+  draw_order_tests.cpp bind_service_tests.cpp pivot_tests.cpp ${CMAKE_SOURCE_DIR}/src/editor/draw_order.cpp
+  ${CMAKE_SOURCE_DIR}/src/editor/pivot.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/history.cpp ${CMAKE_SOURCE_DIR}/src/editor/document.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/deform_step.cpp ${CMAKE_SOURCE_DIR}/src/editor/bind_service.cpp
   ${CMAKE_SOURCE_DIR}/src/editor/scene_load.cpp ${CMAKE_SOURCE_DIR}/src/editor/pose_edit.cpp)
