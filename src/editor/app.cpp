@@ -118,6 +118,7 @@ void App::install_loaded(LoadedScene& loaded) {
     doc_.set_mesh(loaded.mesh, fs::path(loaded.mesh->path).filename().string());
     scene_.origin.o = bounding_box(loaded.mesh->V).center().transpose();
     mesh_view_.set_positions(doc_.mesh, scene_.origin.local(loaded.mesh->V));
+    mesh_view_.set_draw_order(doc_.mesh, std::move(loaded.draw_order));
     const Box b = bounding_box(loaded.mesh->V);
     const double radius = 0.5 * b.diagonal();
     camera_.reset(glm::dvec3(b.center().x(), b.center().y(), b.center().z()), radius * 1.15);

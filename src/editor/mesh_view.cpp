@@ -39,12 +39,19 @@ std::vector<float> selected_weights(int n, const Binding* b, const ControlState&
 
 }  // namespace
 
+void MeshView::set_draw_order(const std::shared_ptr<const Mesh>& mesh, MatrixX3i F) {
+  ordered_mesh_ = mesh;
+  draw_order_ = std::move(F);
+}
+
 int MeshView::upload(Renderer& r, const std::shared_ptr<const Mesh>& mesh, const Weights& weights) {
   positions_sent_ = false;
   if (!mesh) return 0;
   int sent = 0;
   if (uploaded_mesh_ != mesh) {
-    r.set_mesh_topology(triangles_in_draw_order(mesh->F, mesh->V));
+    r.set_mesh_topology(ordered_mesh_ == mesh ? draw_order_ : triangles_in_draw_order(mesh->F, mesh->V));
+    ordered_mesh_ = nullptr;
+    draw_order_.resize(0, 3);
     ++sent;
     uploaded_mesh_ = mesh;
     uploaded_serial_ = positions_serial_ - 1;  // the positions go again

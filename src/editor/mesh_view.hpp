@@ -29,6 +29,9 @@ class MeshView {
   void positions_written(const std::shared_ptr<const Mesh>& mesh);
   const MatrixX3f& deformed() const { return deformed_; }  // #V by 3, relative to the origin
   const MatrixX3f& normals() const { return normals_; }    // #V by 3 unit normals
+  // mesh's triangles in draw order (triangles_in_draw_order, computed where
+  // the mesh was read), for upload() to send instead of sorting them itself
+  void set_draw_order(const std::shared_ptr<const Mesh>& mesh, MatrixX3i F);
 
   // What the weight colours show: the summed weights of the selected points
   // of control c through binding b (null: no usable binding, all zero).
@@ -53,6 +56,8 @@ class MeshView {
   VertexNormals normal_solver_;
   std::shared_ptr<const Mesh> normals_mesh_;   // the mesh normal_solver_ has the topology of
   std::shared_ptr<const Mesh> uploaded_mesh_;  // the topology on the GPU
+  std::shared_ptr<const Mesh> ordered_mesh_;   // the mesh draw_order_ is of
+  MatrixX3i draw_order_;
   std::uint64_t positions_serial_ = 0, uploaded_serial_ = 0;
   struct WeightKey {
     const Binding* binding = nullptr;

@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "core/io/mesh_io.hpp"
 #include "core/lattice.hpp"
+#include "editor/draw_order.hpp"
 
 namespace cd::editor {
 namespace fs = std::filesystem;
@@ -19,6 +20,8 @@ LoadedScene load_scene(const SceneFiles& files, Progress& progress) {
     out.mesh = std::make_shared<Mesh>(read_mesh(files.mesh_path));
     mesh = out.mesh;
     progress.check();
+    progress.set(0.6);
+    out.draw_order = triangles_in_draw_order(out.mesh->F, out.mesh->V);  // 0.18 s for a million triangles
     progress.set(0.7);
   }
   if (!files.control_path.empty()) {

@@ -14,6 +14,7 @@ namespace cd::editor {
 // What a load produced, for the UI thread to install.
 struct LoadedScene {
   std::shared_ptr<Mesh> mesh;  // null when only a control was loaded
+  MatrixX3i draw_order;        // mesh's triangles in draw order (draw_order.hpp)
   std::shared_ptr<Control> control;
   std::string control_source;
   bool control_is_lattice = false;

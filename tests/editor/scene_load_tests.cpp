@@ -2,6 +2,7 @@
 // that leaves mesh vertices out says how many (counted here against the box
 // by coordinates), once; a lattice file is recognised from its header or
 // read as a session names it; a cage alone is checked against the mesh given;
+// the mesh comes with its triangles in draw order;
 // Cancel and a missing file throw, naming the file.
 #include "editor/scene_load.hpp"
 
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -75,6 +77,27 @@ TEST(SceneLoad, ACageLeavingVerticesOutSaysHowManyOnce) {
   EXPECT_EQ(s.control_source, f.cage.string());
   EXPECT_EQ(count_containing(s.warnings, "box.obj: " + std::to_string(f.outside) + " of 343 mesh vertices lie outside the cage"), 1);
   EXPECT_EQ(count_containing(s.warnings, "outside"), 1) << ::testing::PrintToString(s.warnings);
+}
+
+// The mesh comes with its triangles in draw order, sorted on the worker: the
+// same triangles (each as a sorted triple of indices), none lost or added.
+TEST(SceneLoad, TheMeshComesWithItsDrawOrder) {
+  Files f;
+  cd::Progress p;
+  const auto s = load_scene({f.mesh.string(), nullptr, "", ControlKind::FromFile}, p);
+  ASSERT_TRUE(s.mesh);
+  ASSERT_EQ(s.draw_order.rows(), s.mesh->F.rows());
+  auto triples = [](const cd::MatrixX3i& F) {
+    std::vector<std::array<int, 3>> t;
+    for (int r = 0; r < F.rows(); ++r) {
+      std::array<int, 3> a{F(r, 0), F(r, 1), F(r, 2)};
+      std::sort(a.begin(), a.end());
+      t.push_back(a);
+    }
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  EXPECT_EQ(triples(s.draw_order), triples(s.mesh->F));
 }
 
 TEST(SceneLoad, ACageAloneIsCheckedAgainstTheMeshGiven) {
