@@ -206,6 +206,8 @@ class App {
     return w == Which::Parent ? doc_.parent : w == Which::Cage ? doc_.cage : doc_.lattice;
   }
   bool has_editable_control() const;
+  // what rotate and scale turn about: pivot_point of the active control for the pivot option
+  glm::dvec3 pivot() const { return pivot_point(active(), ui_.pivot, ui_.placed_cursor()); }
   // the gizmo's orientation and pivot (gizmo_options.cpp)
   bool gizmo_shortcut(const KeyEvent& k);  // L: local/world axes; period: the next pivot
   bool place_cursor(glm::dvec2 mouse);     // the 3D cursor where the mouse ray hits the mesh

@@ -346,7 +346,7 @@ void App::frame() {
 
   // gizmo and box selection go under the panels
   if (has_editable_control() && active().num_selected() > 0 && ui_.drag != UiState::Drag::Box) {
-    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point(active(), ui_.pivot, ui_.placed_cursor());
+    const glm::dvec3 c = ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot();
     gizmo_.draw(ImGui::GetBackgroundDrawList(), camera_, ui_.viewport, c, ui_.hovered);
   }
   draw_cursor();

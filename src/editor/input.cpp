@@ -193,7 +193,7 @@ void App::handle_viewport_input() {
     ui_.hovered = GizmoPart::None;
     return;
   }
-  ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, pivot_point(active(), ui_.pivot, ui_.placed_cursor()), m) : GizmoPart::None;
+  ui_.hovered = gizmo_on ? gizmo_.hit(camera_, vp, pivot(), m) : GizmoPart::None;
   if (io.MouseWheel != 0) camera_.dolly(io.MouseWheel);
   auto start = [&](UiState::Drag d) {
     ui_.drag = d;
@@ -204,7 +204,7 @@ void App::handle_viewport_input() {
       start(UiState::Drag::Orbit);
     } else if (ui_.hovered != GizmoPart::None) {
       start(UiState::Drag::Gizmo);
-      ui_.gizmo_centre = pivot_point(active(), ui_.pivot, ui_.placed_cursor());
+      ui_.gizmo_centre = pivot();
       begin_pose_edit();
       gizmo_.begin_drag(ui_.hovered, camera_, vp, ui_.gizmo_centre, m);
     } else {

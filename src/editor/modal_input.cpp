@@ -16,7 +16,7 @@ bool App::modal_begin(int glfw_key) {
                                     : ModalTransform::Kind::Scale;
   const ImVec2 p = ImGui::GetIO().MousePos;
   m.start_mouse = glm::dvec2(p.x, p.y);
-  m.centre = pivot_point(active(), ui_.pivot, ui_.placed_cursor());
+  m.centre = pivot();
   m.gizmo_local = ui_.local_axes;
   m.local_frame = selection_axes(active());
   modal_ = std::move(m);

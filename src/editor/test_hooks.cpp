@@ -61,7 +61,7 @@ nlohmann::json App::state_json(bool with_mesh) const {
     j["control"] = control_snapshot(active(), camera_, vp);
     if (active().num_selected() > 0)
       j["gizmo"] = gizmo_snapshot(gizmo_, camera_, vp,
-                                  ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot_point(active(), ui_.pivot, ui_.placed_cursor()));
+                                  ui_.drag == UiState::Drag::Gizmo ? ui_.gizmo_centre : pivot());
   }
   j["shader_dir"] = shader_dir_;
   if (doc_.mesh) {

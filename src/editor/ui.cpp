@@ -139,7 +139,7 @@ void App::draw_side_panel() {
     a.move_done = [this] { commit_pose_edit("Move"); };
     a.rotate_scale = [this](const GizmoTransform& T) {
       begin_pose_edit();
-      apply_transform(pose_edit_.before(), T, pivot_point(active(), ui_.pivot, ui_.placed_cursor()));
+      apply_transform(pose_edit_.before(), T, pivot());
       commit_pose_edit("Rotate/scale");
     };
     draw_selection_section(active(), ui_, gizmo_.mode, f, a);

@@ -43,7 +43,9 @@ struct UiState {
   int pivot = 0;            // an index into kPivotNames
   glm::dvec3 cursor{0.0};   // the 3D cursor (Shift+right click on the mesh)
   bool cursor_set = false;
-  std::optional<glm::dvec3> placed_cursor() const { return cursor_set ? std::optional<glm::dvec3>(cursor) : std::nullopt; }
+  std::optional<glm::dvec3> placed_cursor() const {
+    return cursor_set ? std::optional<glm::dvec3>(cursor) : std::nullopt;
+  }
   float rotate_deg[3] = {0, 0, 0};
   float scale[3] = {1, 1, 1};
 
