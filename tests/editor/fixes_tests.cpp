@@ -37,15 +37,22 @@ fs::path workdir(const std::string& name) {
 
 std::string asset(const std::string& name) { return std::string(CAGEDEFORM_SOURCE_DIR) + "/assets/" + name; }
 
-// Frames logged (lines of the --frame-log file) so far.
-int logged_frames(const fs::path& log) {
+// The columns of each frame's line of the --frame-log file, after the first
+// `skip` frames.
+std::vector<std::vector<std::string>> logged_frame_columns(const fs::path& log, int skip = 0) {
+  std::vector<std::vector<std::string>> out;
   std::ifstream in(log);
   std::string line;
-  int n = 0;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') ++n;
-  return n;
+  for (int n = 0; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || n++ < skip) continue;
+    std::istringstream f(line);
+    out.emplace_back(std::istream_iterator<std::string>(f), std::istream_iterator<std::string>());
+  }
+  return out;
 }
+
+// Frames logged (lines of the --frame-log file) so far.
+int logged_frames(const fs::path& log) { return static_cast<int>(logged_frame_columns(log).size()); }
 
 // The state after the editor's first bind of its scene.
 json wait_for_first_bind(Editor& ed) {
@@ -374,18 +381,10 @@ TEST(Fixes, FramesThatChangeNothingAreNotDrawn) {
   move_to(x, y);
   std::this_thread::sleep_for(600ms);
   int frames = 0, presented = 0;
-  {
-    std::ifstream in(log);
-    std::string line;
-    for (int n = 0; std::getline(in, line);) {
-      if (line.empty() || line[0] == '#') continue;
-      if (n++ < n0) continue;
-      std::istringstream f(line);
-      std::vector<std::string> col{std::istream_iterator<std::string>(f), {}};
-      ASSERT_GE(col.size(), 16u) << line;
-      ++frames;
-      presented += col[15] == "1";
-    }
+  for (const auto& col : logged_frame_columns(log, n0)) {
+    ASSERT_GE(col.size(), 16u);
+    ++frames;
+    presented += col[15] == "1";
   }
   std::printf("%d frames after the mouse moves, %d of them drawn\n", frames, presented);
   EXPECT_GE(frames, 10) << "the moves are input: the loop runs its frames";
@@ -393,9 +392,10 @@ TEST(Fixes, FramesThatChangeNothingAreNotDrawn) {
   EXPECT_TRUE(grab_screen(0, 0, 1240, 760) == before) << "the screen changed";
 }
 
-// A rebind shorter than the progress bar's delay (0.2 s: harmonic on a 96^3
-// grid, the default scene) draws no frame while it runs: the panels would only flash its bar,
-// and each frame drawn takes the cores the bind runs on. The frames the loop
+// A rebind shorter than the progress bar's delay (0.2 s: harmonic on a 64^3
+// grid, the default scene, about 0.05 s) draws no frame while it runs: the
+// panels would only flash its bar, and each frame drawn takes the cores the
+// bind runs on. The frames the loop
 // runs meanwhile (the key's) are all left undrawn (`presented` 0 in the frame
 // log); with the bar shown at once, one of them was drawn. A longer bind
 // still shows its bar (Editor.Responsiveness, and the progress-label tests).
@@ -410,15 +410,9 @@ TEST(Fixes, AQuickRebindFlashesNoProgressBar) {
     const int n0 = logged_frames(log);
     const json s = rebind_with_ctrl_b(ed, k, 60s);
     std::this_thread::sleep_for(300ms);
-    std::ifstream in(log);
-    std::string line;
     int during = 0, drawn = 0;
-    for (int n = 0; std::getline(in, line);) {
-      if (line.empty() || line[0] == '#') continue;
-      if (n++ < n0) continue;
-      std::istringstream f(line);
-      std::vector<std::string> col{std::istream_iterator<std::string>(f), {}};
-      ASSERT_GE(col.size(), 17u) << line;
+    for (const auto& col : logged_frame_columns(log, n0)) {
+      ASSERT_GE(col.size(), 17u);
       if (col[3] != "1") continue;  // bind_running
       ++during;
       drawn += col[15] == "1";
