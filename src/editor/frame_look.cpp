@@ -8,8 +8,9 @@ namespace cd::editor {
 
 namespace {
 
-// 64-bit multiply-xorshift mixing of 8-byte words (the tail zero-padded),
-// seeded with the length: fast enough for the ~1 MB of a busy frame.
+// 64-bit multiply-xorshift mixing of 8-byte words; each run of bytes goes in
+// after its length, its tail zero-padded: fast enough for the ~1 MB of a
+// busy frame.
 struct Hasher {
   std::uint64_t h = 0x9e3779b97f4a7c15ull;
   void word(std::uint64_t w) {

@@ -4,12 +4,6 @@
 // mesh); the frame and centre they give are in pivot.hpp.
 #include <imgui.h>
 
-#include <Eigen/Geometry>
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <glm/gtc/matrix_transform.hpp>
-
 #include "editor/app.hpp"
 
 namespace cd::editor {
